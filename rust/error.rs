@@ -12,7 +12,7 @@ pub enum CoreError {
         expected: String,
         got: String,
     },
-    /// An input contains NaN or an infinity.
+    /// An input contains NaN or an infinity (`index` into the row-major flattened input).
     NotFinite { what: &'static str, index: usize },
     /// A matrix that must be symmetric is not (to the stated relative tolerance).
     NotSymmetric {
@@ -31,6 +31,28 @@ pub enum CoreError {
     },
     /// An eigen-decomposition did not converge.
     NoConvergence { what: &'static str },
+    /// A meridian segment (index into the segment list) is degenerate or does not fit its
+    /// neighbours.
+    InvalidGeometry { segment: usize, reason: String },
+    /// The mesh request for a meridian segment cannot be met.
+    InvalidMesh { segment: usize, reason: String },
+    /// A shell wall (laminate) is not physical: bad ply data, mass or a stiffness that is not
+    /// positive definite.
+    InvalidWall { reason: String },
+    /// A wall term this increment does not support (a coupling of the cos and sin families).
+    UnsupportedWall {
+        term: &'static str,
+        value: f64,
+        scale: f64,
+    },
+    /// A name (boundary condition, dof) that is not one of the accepted names.
+    UnknownName {
+        what: &'static str,
+        name: String,
+        expected: &'static str,
+    },
+    /// A constraint refers to a missing node or dof, or contradicts another constraint.
+    InvalidConstraint { reason: String },
 }
 
 impl fmt::Display for CoreError {
@@ -61,6 +83,24 @@ impl fmt::Display for CoreError {
                 write!(f, "{what} = {value} is out of range: {rule}")
             }
             CoreError::NoConvergence { what } => write!(f, "{what} did not converge"),
+            CoreError::InvalidGeometry { segment, reason } => {
+                write!(f, "meridian segment {segment}: {reason}")
+            }
+            CoreError::InvalidMesh { segment, reason } => {
+                write!(f, "mesh of meridian segment {segment}: {reason}")
+            }
+            CoreError::InvalidWall { reason } => write!(f, "shell wall: {reason}"),
+            CoreError::UnsupportedWall { term, value, scale } => write!(
+                f,
+                "shell wall: {term} = {value:.6e} is not zero (relative to {scale:.6e}); it couples \
+                 the cos and sin harmonic families, which this version does not support"
+            ),
+            CoreError::UnknownName {
+                what,
+                name,
+                expected,
+            } => write!(f, "unknown {what} {name:?}; expected one of {expected}"),
+            CoreError::InvalidConstraint { reason } => write!(f, "constraint: {reason}"),
         }
     }
 }

@@ -7,6 +7,7 @@
 
 pub mod eigen;
 pub mod error;
+pub mod shell;
 
 #[cfg(feature = "python")]
 mod python;

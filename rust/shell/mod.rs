@@ -1,0 +1,30 @@
+//! Linear thin-shell finite element of revolution (Kung, Soedel & Yang 1986, section 3) on
+//! Sanders' theory, one circumferential harmonic at a time.
+//!
+//! - [`geometry`]: the meridian as exact lines and arcs (r, z, psi, 1/R1, 1/R2 at any s).
+//! - [`mesh`]: elements per segment, optionally graded.
+//! - [`laminate`]: the wall, [A], [B], [D] and mass moments, from plies or given.
+//! - [`quadrature`]: Gauss-Legendre rules in fixed arrays.
+//! - [`element`]: the 12-dof element, strain-displacement rows, K, M, pressure load.
+//! - [`constraints`]: boundary-condition names, linear constraints, elimination.
+//! - [`assembly`]: global K and M (dense) for one harmonic.
+//! - [`model`]: [`ShellModel`] and its [`Modes`] per harmonic.
+
+pub mod assembly;
+pub mod constraints;
+pub mod element;
+pub mod geometry;
+pub mod laminate;
+pub mod mesh;
+pub mod model;
+pub mod quadrature;
+
+#[cfg(test)]
+mod validation;
+
+pub use constraints::{BoundaryCondition, Dof, DofRef, LinearConstraint, Reduction};
+pub use element::{ElementOptions, Family, Harmonic};
+pub use geometry::{Meridian, MeridianPoint, Segment};
+pub use laminate::{MassMoments, Ply, Wall};
+pub use mesh::{Mesh, SegmentMesh};
+pub use model::{Component, ModeLabel, Modes, ShellModel};
