@@ -172,7 +172,11 @@ mod tests {
                 what: "mass matrix M"
             }
         );
-        let a = Mat::from_fn(2, 2, |i, j| if i < j { 1.0 } else { 0.0 } + (i == j) as u8 as f64);
+        let a = Mat::from_fn(
+            2,
+            2,
+            |i, j| if i < j { 1.0 } else { 0.0 } + (i == j) as u8 as f64,
+        );
         let err = generalized_eigh(a.as_ref(), Mat::<f64>::identity(2, 2).as_ref()).unwrap_err();
         assert!(matches!(err, CoreError::NotSymmetric { .. }));
         let mut nan = Mat::<f64>::identity(2, 2);

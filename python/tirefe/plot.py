@@ -1,0 +1,170 @@
+"""Figures of the ring model in the style of the paper (matplotlib, an optional dependency).
+
+* :func:`ring_frequencies` - the paper's Figure 6: frequency against n, both branches, fixed
+  wheel (filled) and movable wheel (hollow), optionally with the paper's Table 1.
+* :func:`ring_mode` - one mode shape as in Figures 7-9: the deformed ring, the springs and the
+  wheel (displaced by its amplitude ``Y`` when it is free).
+* :func:`ring_figures` - Figures 6 to 9 written as PNG files to a folder.
+
+Every function takes an optional ``ax`` and returns the ``Axes`` it drew on.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .reference import paper_tables
+from .ring import RingMode, RingParameters, RingSpectrum
+
+
+def _pyplot() -> Any:
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as exc:  # pragma: no cover - depends on the environment
+        raise ImportError("plotting needs matplotlib: pip install 'tirefe[plot]'") from exc
+    return plt
+
+
+def ring_frequencies(
+    fixed: RingSpectrum,
+    movable: RingSpectrum | None = None,
+    *,
+    paper: bool = True,
+    ax: Any = None,
+    ymax: float | None = 1000.0,
+) -> Any:
+    """The paper's Figure 6: natural frequency (Hz) against n for both branches.
+
+    Filled circles: fixed wheel; hollow circles: movable wheel (all its n = 1 modes); crosses:
+    the paper's Table 1 when ``paper`` is true. ``ymax`` clips the axis as the paper does (the
+    tangential branch beyond n = 3 is off its scale); ``None`` shows everything.
+    """
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 4.8))
+    colours = {"radial": "tab:blue", "tangential": "tab:red"}
+    for branch, colour in colours.items():
+        n, f = fixed.branch_frequencies(branch, "fixed")
+        ax.plot(n, f, "o-", color=colour, label=f"{branch}, fixed wheel")
+        if movable is not None:
+            n, f = movable.branch_frequencies(branch, "movable")
+            ax.plot(n, f, "o", mfc="none", ms=10, color=colour, label=f"{branch}, movable wheel")
+    if paper:
+        t1 = paper_tables()["table1"]
+        ax.plot(t1["n"], t1["radial_fixed"], "kx", label="paper, Table 1")
+        ax.plot(t1["n"], t1["tangential_fixed"], "kx")
+        ax.plot([1] * 3, t1["movable_n1_radial"], "k+", ms=9, label="paper, movable n = 1")
+    ax.set_xlabel("circumferential wave number n")
+    ax.set_ylabel("natural frequency (Hz)")
+    if ymax is not None:
+        ax.set_ylim(0.0, ymax)
+    ax.set_title(f"Ring on an elastic foundation ({fixed.pretension} pretension)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax
+
+
+def ring_mode(
+    mode: RingMode,
+    R: float,
+    *,
+    orientation: str | None = None,
+    ax: Any = None,
+    scale: float = 0.2,
+    wheel_radius: float = 0.45,
+) -> Any:
+    """Draw one mode shape: the undeformed ring (dashed), the deformed ring, a few springs and
+    the wheel.
+
+    ``scale`` is the largest displacement as a fraction of ``R``; ``orientation`` overrides the
+    mode's (to show the degenerate twin of a fixed-wheel mode); ``wheel_radius`` is a fraction
+    of ``R``. The wheel moves along y by ``Y`` (same scale) in a movable-wheel mode.
+    """
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(4.8, 4.8))
+    orient = orientation or mode.orientation
+    th = np.linspace(0.0, 2.0 * math.pi, 361)
+    n = mode.n
+    if orient == "cos":
+        w, v = mode.A * np.cos(n * th), mode.B * np.sin(n * th)
+    else:
+        w, v = mode.A * np.sin(n * th), -mode.B * np.cos(n * th)
+    s = scale * R
+    x = (R + s * w) * np.cos(th) - s * v * np.sin(th)
+    y = (R + s * w) * np.sin(th) + s * v * np.cos(th)
+    yw = s * mode.Y
+    rw = wheel_radius * R
+    ax.plot(R * np.cos(th), R * np.sin(th), "--", color="0.6", lw=1)
+    ax.plot(rw * np.cos(th), rw * np.sin(th), ":", color="0.6", lw=1)
+    for i in range(0, 360, 20):
+        ax.plot(
+            [rw * math.cos(th[i]), x[i]],
+            [rw * math.sin(th[i]) + yw, y[i]],
+            "-",
+            color="0.75",
+            lw=0.8,
+        )
+    ax.plot(x, y, "-", color="tab:blue", lw=2.5)
+    ax.fill(rw * np.cos(th), rw * np.sin(th) + yw, color="0.35", alpha=0.6)
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+    label = "wheel free" if mode.wheel == "movable" else "wheel fixed"
+    ax.set_title(
+        f"n = {n}, {mode.branch}, {mode.frequency_hz:.0f} Hz\n({label}, {orient} orientation)",
+        fontsize="medium",
+    )
+    return ax
+
+
+def ring_figures(
+    params: RingParameters, outdir: str | Path, *, pretension: str = "consistent"
+) -> list[Path]:
+    """Write the paper's Figures 6-9 for ``params`` as PNG files in ``outdir``; return the paths.
+
+    Figure 6: frequencies against n; Figure 7: the n = 1 tangential pair (both orientations);
+    Figure 8: the n = 1 radial pair of the fixed wheel; Figure 9: the two radial n = 1 modes
+    with the movable wheel (rigid translation, and the wheel against the ring).
+    """
+    plt = _pyplot()
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    fixed = params.spectrum(wheel="fixed", pretension=pretension)
+    movable = params.spectrum(wheel="movable", pretension=pretension) if params.M else None
+    paths = []
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    ring_frequencies(fixed, movable, ax=ax)
+    paths.append(out / "figure6_ring_frequencies.png")
+    fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+    n1 = params.modes(1, pretension=pretension)
+    for number, branch in ((7, "tangential"), (8, "radial")):
+        mode = next(m for m in n1 if m.branch == branch)
+        fig, axes = plt.subplots(1, 2, figsize=(8.8, 4.6))
+        for ax, orient in zip(axes, ("cos", "sin")):
+            ring_mode(mode, params.R, orientation=orient, ax=ax)
+        fig.suptitle(f"Figure {number}: the orthogonal n = 1 {branch} pair")
+        paths.append(out / f"figure{number}_n1_{branch}.png")
+        fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
+        plt.close(fig)
+
+    if params.M is not None:
+        coupled = [
+            m
+            for m in params.modes(1, wheel="movable", pretension=pretension)
+            if m.orientation == "sin" and m.branch == "radial"
+        ]
+        fig, axes = plt.subplots(1, len(coupled), figsize=(4.4 * len(coupled), 4.6))
+        for ax, mode in zip(np.atleast_1d(axes), coupled):
+            ring_mode(mode, params.R, ax=ax)
+        fig.suptitle("Figure 9: the radial n = 1 modes with the movable wheel")
+        paths.append(out / "figure9_n1_movable_wheel.png")
+        fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
+        plt.close(fig)
+    return paths
