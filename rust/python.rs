@@ -10,9 +10,14 @@ use faer::Mat;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::eigen;
 use crate::error::CoreError;
+use crate::shell::{
+    BoundaryCondition, Component, Dof, DofRef, ElementOptions, Family, LinearConstraint,
+    MassMoments, Meridian, Mesh, Ply, Segment, SegmentMesh, ShellModel, Wall,
+};
 
 pyo3::create_exception!(
     _core,
@@ -87,10 +92,315 @@ fn generalized_eigh<'py>(
     ))
 }
 
+/// A wall as plain arrays: ([A], [B], [D], [I0, I1, I2]).
+type WallParts = ([[f64; 3]; 3], [[f64; 3]; 3], [[f64; 3]; 3], [f64; 3]);
+
+fn wall_parts(w: &Wall) -> WallParts {
+    (w.a, w.b, w.d, [w.mass.i0, w.mass.i1, w.mass.i2])
+}
+
+fn wall_from_parts((a, b, d, m): WallParts) -> Result<Wall, CoreError> {
+    Wall::from_abd(
+        a,
+        b,
+        d,
+        MassMoments {
+            i0: m[0],
+            i1: m[1],
+            i2: m[2],
+        },
+    )
+}
+
+/// laminate(plies) -> (A, B, D, [I0, I1, I2])
+///
+/// Classical lamination theory. Each ply is (E1, E2, G12, nu12, thickness, angle, density) in
+/// Pa, m, rad, kg/m^3, listed from the inner surface (opposite the normal) outward.
+#[pyfunction]
+fn laminate(plies: Vec<(f64, f64, f64, f64, f64, f64, f64)>) -> PyResult<WallParts> {
+    let plies: Vec<Ply> = plies
+        .into_iter()
+        .map(|(e1, e2, g12, nu12, thickness, angle, density)| Ply {
+            e1,
+            e2,
+            g12,
+            nu12,
+            thickness,
+            angle,
+            density,
+        })
+        .collect();
+    Wall::from_plies(&plies)
+        .map(|w| wall_parts(&w))
+        .map_err(to_pyerr)
+}
+
+/// check_wall(A, B, D, [I0, I1, I2]) -> None: the validation a wall gets before any solve.
+#[pyfunction]
+fn check_wall(
+    a: [[f64; 3]; 3],
+    b: [[f64; 3]; 3],
+    d: [[f64; 3]; 3],
+    mass: [f64; 3],
+) -> PyResult<()> {
+    wall_from_parts((a, b, d, mass))
+        .map(|_| ())
+        .map_err(to_pyerr)
+}
+
+/// A meridian segment from the Python side: ("line", [r0, z0, r1, z1]) or
+/// ("arc", [r0, z0, r1, z1, rc, zc, ccw]).
+fn segment(i: usize, kind: &str, v: &[f64]) -> Result<Segment, CoreError> {
+    let bad = |reason: String| CoreError::InvalidGeometry { segment: i, reason };
+    match (kind, v.len()) {
+        ("line", 4) => Ok(Segment::line([v[0], v[1]], [v[2], v[3]])),
+        ("arc", 7) => Ok(Segment::arc(
+            [v[0], v[1]],
+            [v[2], v[3]],
+            [v[4], v[5]],
+            v[6] != 0.0,
+        )),
+        ("line" | "arc", n) => Err(bad(format!("{kind} given {n} numbers"))),
+        _ => Err(bad(format!(
+            "unknown segment kind {kind:?} (use line or arc)"
+        ))),
+    }
+}
+
+type ConstraintSpec = (usize, String, Vec<(usize, String, f64)>);
+
+struct ShellSpec {
+    segments: Vec<(String, Vec<f64>)>,
+    walls: Vec<WallParts>,
+    mesh: Vec<(usize, f64)>,
+    bcs: Vec<(usize, Vec<String>)>,
+    constraints: Vec<ConstraintSpec>,
+    gauss_points: usize,
+    rotary_inertia: bool,
+}
+
+impl ShellSpec {
+    fn build(self) -> Result<ShellModel, CoreError> {
+        let segments = self
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(i, (k, v))| segment(i, k, v))
+            .collect::<Result<Vec<_>, _>>()?;
+        let meridian = Meridian::new(segments)?;
+        let walls = self
+            .walls
+            .into_iter()
+            .map(wall_from_parts)
+            .collect::<Result<Vec<_>, _>>()?;
+        let mesh: Vec<SegmentMesh> = self
+            .mesh
+            .iter()
+            .map(|&(n, g)| SegmentMesh::graded(n, g))
+            .collect();
+        let bcs = self
+            .bcs
+            .iter()
+            .map(|(node, names)| {
+                let names: Vec<&str> = names.iter().map(String::as_str).collect();
+                BoundaryCondition::new(*node, &names)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let constraints = self
+            .constraints
+            .iter()
+            .map(|(node, dof, masters)| {
+                Ok(LinearConstraint {
+                    slave: DofRef::new(*node, Dof::from_name(dof)?),
+                    masters: masters
+                        .iter()
+                        .map(|(n, d, c)| Ok((DofRef::new(*n, Dof::from_name(d)?), *c)))
+                        .collect::<Result<Vec<_>, CoreError>>()?,
+                })
+            })
+            .collect::<Result<Vec<_>, CoreError>>()?;
+        ShellModel::new(meridian, walls, &mesh, bcs, constraints)?.with_options(ElementOptions {
+            gauss_points: self.gauss_points,
+            rotary_inertia: self.rotary_inertia,
+        })
+    }
+}
+
+/// Node s, r, z, psi and the zone of each element, as a dict of arrays.
+fn nodes_dict<'py>(
+    py: Python<'py>,
+    meridian: &Meridian,
+    mesh: &Mesh,
+) -> PyResult<Bound<'py, PyDict>> {
+    let nodes = PyDict::new(py);
+    let psi: Vec<f64> = mesh.node_s.iter().map(|&s| meridian.eval(s).psi).collect();
+    nodes.set_item("s", PyArray1::from_slice(py, &mesh.node_s))?;
+    nodes.set_item("r", PyArray1::from_slice(py, &mesh.node_r))?;
+    nodes.set_item("z", PyArray1::from_slice(py, &mesh.node_z))?;
+    nodes.set_item("psi", PyArray1::from_vec(py, psi))?;
+    nodes.set_item("element_zone", mesh.element_zones())?;
+    Ok(nodes)
+}
+
+/// shell_mesh(segments, mesh) -> nodes
+///
+/// Validates the meridian and its mesh (the checks a model gets before any solve) and returns
+/// the nodes: a dict of s, r, z, psi and the zone (segment) of each element.
+#[pyfunction]
+fn shell_mesh<'py>(
+    py: Python<'py>,
+    segments: Vec<(String, Vec<f64>)>,
+    mesh: Vec<(usize, f64)>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let build = || -> Result<(Meridian, Mesh), CoreError> {
+        let segs = segments
+            .iter()
+            .enumerate()
+            .map(|(i, (k, v))| segment(i, k, v))
+            .collect::<Result<Vec<_>, _>>()?;
+        let meridian = Meridian::new(segs)?;
+        let spec: Vec<SegmentMesh> = mesh
+            .iter()
+            .map(|&(n, g)| SegmentMesh::graded(n, g))
+            .collect();
+        let mesh = Mesh::new(&meridian, &spec)?;
+        Ok((meridian, mesh))
+    };
+    let (meridian, mesh) = build().map_err(to_pyerr)?;
+    nodes_dict(py, &meridian, &mesh)
+}
+
+/// The modes of one harmonic and family, as plain Rust data (converted to a dict later).
+struct HarmonicModes {
+    n: u32,
+    family: &'static str,
+    eigenvalues: Vec<f64>,
+    frequencies_hz: Vec<f64>,
+    shapes: Option<Vec<Vec<f64>>>,
+    dominant: Vec<&'static str>,
+    shares: Vec<[f64; 3]>,
+    half_waves_w: Vec<usize>,
+    half_waves_v: Vec<usize>,
+    n_reduced: usize,
+    half_bandwidth: usize,
+}
+
+/// shell_modes(segments, walls, mesh, bcs, constraints, harmonics, families, k, ...)
+///     -> (nodes, [dict per (harmonic, family)])
+///
+/// Builds the linear shell-of-revolution model and returns the lowest `k` modes of every
+/// (harmonic, family) pair. `nodes` is a dict of node s, r, z, psi and zone of each element.
+/// Families: "cos" (w, u ~ cos n theta; at n = 0 the meridional family) or "sin" (at n = 0 the
+/// torsional family). SI units.
+#[pyfunction]
+#[pyo3(signature = (segments, walls, mesh, bcs, constraints, harmonics, families, k,
+                    gauss_points=8, rotary_inertia=false, keep_shapes=true))]
+#[allow(clippy::too_many_arguments)]
+fn shell_modes<'py>(
+    py: Python<'py>,
+    segments: Vec<(String, Vec<f64>)>,
+    walls: Vec<WallParts>,
+    mesh: Vec<(usize, f64)>,
+    bcs: Vec<(usize, Vec<String>)>,
+    constraints: Vec<ConstraintSpec>,
+    harmonics: Vec<u32>,
+    families: Vec<String>,
+    k: usize,
+    gauss_points: usize,
+    rotary_inertia: bool,
+    keep_shapes: bool,
+) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
+    if harmonics.len() != families.len() {
+        return Err(PyValueError::new_err(format!(
+            "harmonics and families differ in length ({} and {})",
+            harmonics.len(),
+            families.len()
+        )));
+    }
+    let fams = families
+        .iter()
+        .map(|f| match f.as_str() {
+            "cos" => Ok(Family::Cosine),
+            "sin" => Ok(Family::Sine),
+            other => Err(PyValueError::new_err(format!(
+                "family = {other:?} must be 'cos' or 'sin'"
+            ))),
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let spec = ShellSpec {
+        segments,
+        walls,
+        mesh,
+        bcs,
+        constraints,
+        gauss_points,
+        rotary_inertia,
+    };
+    let (model, results) = detached(py, "shell_modes", move || {
+        let model = spec.build()?;
+        let mut out = Vec::with_capacity(harmonics.len());
+        for (&n, &family) in harmonics.iter().zip(&fams) {
+            let m = model.modes(n, family, k)?;
+            out.push(HarmonicModes {
+                n,
+                family: if family == Family::Cosine {
+                    "cos"
+                } else {
+                    "sin"
+                },
+                dominant: m
+                    .labels
+                    .iter()
+                    .map(|l| match l.dominant {
+                        Component::W => "w",
+                        Component::U => "u",
+                        Component::V => "v",
+                    })
+                    .collect(),
+                shares: m.labels.iter().map(|l| l.shares).collect(),
+                half_waves_w: m.labels.iter().map(|l| l.half_waves_w).collect(),
+                half_waves_v: m.labels.iter().map(|l| l.half_waves_v).collect(),
+                eigenvalues: m.eigenvalues,
+                frequencies_hz: m.frequencies_hz,
+                shapes: keep_shapes.then_some(m.shapes),
+                n_reduced: m.n_reduced,
+                half_bandwidth: m.half_bandwidth,
+            });
+        }
+        Ok((model, out))
+    })?;
+    let nodes = nodes_dict(py, &model.meridian, &model.mesh)?;
+    let mut dicts = Vec::with_capacity(results.len());
+    for r in results {
+        let d = PyDict::new(py);
+        d.set_item("n", r.n)?;
+        d.set_item("family", r.family)?;
+        d.set_item("eigenvalues", PyArray1::from_vec(py, r.eigenvalues))?;
+        d.set_item("frequencies_hz", PyArray1::from_vec(py, r.frequencies_hz))?;
+        match r.shapes {
+            Some(shapes) => d.set_item("shapes", PyArray2::from_vec2(py, &shapes)?)?,
+            None => d.set_item("shapes", py.None())?,
+        }
+        d.set_item("dominant", r.dominant)?;
+        let shares: Vec<Vec<f64>> = r.shares.iter().map(|s| s.to_vec()).collect();
+        d.set_item("shares", PyArray2::from_vec2(py, &shares)?)?;
+        d.set_item("half_waves_w", r.half_waves_w)?;
+        d.set_item("half_waves_v", r.half_waves_v)?;
+        d.set_item("n_reduced", r.n_reduced)?;
+        d.set_item("half_bandwidth", r.half_bandwidth)?;
+        dicts.push(d);
+    }
+    Ok((nodes, dicts))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("ConvergenceError", m.py().get_type::<ConvergenceError>())?;
     m.add_function(wrap_pyfunction!(generalized_eigh, m)?)?;
+    m.add_function(wrap_pyfunction!(laminate, m)?)?;
+    m.add_function(wrap_pyfunction!(check_wall, m)?)?;
+    m.add_function(wrap_pyfunction!(shell_modes, m)?)?;
+    m.add_function(wrap_pyfunction!(shell_mesh, m)?)?;
     Ok(())
 }

@@ -38,3 +38,33 @@ def test_mode_shape_drawing_moves_the_wheel():
     wheel = ax.patches[0].get_xy()
     assert wheel[:, 1].mean() == pytest.approx(0.2 * RING.R * mode.Y, abs=1e-3 * RING.R)
     plt.close("all")
+
+
+def test_shell_plots_draw_the_modes(tmp_path):
+    from tirefe.shell import Line, ShellModel, Wall
+
+    wall = Wall.isotropic(E=2e11, nu=0.3, h=0.02, rho=7850.0)
+    cyl = ShellModel(
+        [Line((1.0, 0.0), (1.0, 2.0))],
+        wall,
+        elements=8,
+        bcs={"start": "shear_diaphragm", "end": "shear_diaphragm"},
+    )
+    res = cyl.modes(n=range(0, 6), k=4)
+    ax = plot.shell_frequencies(res)
+    curve = next(ln for ln in ax.get_lines() if ln.get_label() == "mw = 1")
+    rows = [res.row(n) for n in curve.get_xdata()]
+    for row, f in zip(rows, curve.get_ydata()):
+        assert f == min(
+            res.frequencies_hz[row, j]
+            for j in range(4)
+            if res.mw[row, j] == 1 and res.dominant[row, j] == "w"
+        )
+    ax = plot.shell_mode(res, res.row(2), 0)
+    deformed = ax.get_lines()[1]
+    # Shear diaphragm: the ends do not move radially.
+    assert deformed.get_xdata()[0] == pytest.approx(1.0, abs=1e-9)
+    ax3 = plot.shell_mode_3d(res, res.row(3), 0)
+    ax3.figure.savefig(tmp_path / "mode3d.png")
+    assert (tmp_path / "mode3d.png").stat().st_size > 5000
+    plt.close("all")

@@ -16,3 +16,35 @@ def generalized_eigh(
     Returns the eigenvalues ascending and the M-orthonormal eigenvectors as columns.
     Raises ValueError for bad input (shape, NaN/inf, asymmetry, M not positive definite).
     """
+
+Nodes = dict[str, npt.NDArray[np.float64] | list[int]]
+WallParts = tuple[list[list[float]], list[list[float]], list[list[float]], list[float]]
+
+def laminate(
+    plies: list[tuple[float, float, float, float, float, float, float]],
+) -> WallParts:
+    """Classical lamination theory: (A, B, D, [I0, I1, I2]) from plies
+    (E1, E2, G12, nu12, thickness, angle, density), inner surface first. SI units."""
+
+def check_wall(
+    a: list[list[float]], b: list[list[float]], d: list[list[float]], mass: list[float]
+) -> None:
+    """Validate a wall; raises ValueError naming the problem."""
+
+def shell_mesh(segments: list[tuple[str, list[float]]], mesh: list[tuple[int, float]]) -> Nodes:
+    """Validate a meridian and its mesh; the nodes (s, r, z, psi, element_zone)."""
+
+def shell_modes(
+    segments: list[tuple[str, list[float]]],
+    walls: list[WallParts],
+    mesh: list[tuple[int, float]],
+    bcs: list[tuple[int, list[str]]],
+    constraints: list[tuple[int, str, list[tuple[int, str, float]]]],
+    harmonics: list[int],
+    families: list[str],
+    k: int,
+    gauss_points: int = 8,
+    rotary_inertia: bool = False,
+    keep_shapes: bool = True,
+) -> tuple[Nodes, list[dict[str, object]]]:
+    """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""

@@ -168,3 +168,127 @@ def ring_figures(
         fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
         plt.close(fig)
     return paths
+
+
+# ------------------------------------------------------------------------------ shell model
+def _label_key(dominant: str, mw: int, mv: int) -> str:
+    if dominant == "v":
+        return f"mv = {mv}"
+    if dominant == "w":
+        return f"mw = {mw}"
+    return f"u-dominant, mw = {mw}"
+
+
+def shell_frequencies(res: Any, *, ax: Any = None, max_curves: int = 6, label: str = "") -> Any:
+    """Frequency against n per mode family, in the style of the paper's Figure 10.
+
+    Modes are grouped by their label (``mw`` for w-dominant modes, ``mv`` for v-dominant ones,
+    see :class:`tirefe.shell.ShellModes`); each group becomes a curve through its lowest
+    frequency at each n. The ``max_curves`` groups with the lowest frequencies are drawn.
+    """
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 4.8))
+    groups: dict[str, dict[int, float]] = {}
+    for i, n in enumerate(res.harmonics):
+        for j in range(res.frequencies_hz.shape[1]):
+            key = _label_key(str(res.dominant[i, j]), int(res.mw[i, j]), int(res.mv[i, j]))
+            f = float(res.frequencies_hz[i, j])
+            if f <= 0.0 or f < 1e-6 * float(res.frequencies_hz[i].max()):
+                continue  # rigid-body modes
+            cur = groups.setdefault(key, {})
+            cur[int(n)] = min(cur.get(int(n), math.inf), f)
+    order = sorted(groups, key=lambda k: min(groups[k].values()))[:max_curves]
+    for key in order:
+        ns = sorted(groups[key])
+        ax.plot(ns, [groups[key][n] for n in ns], "o-", label=f"{label}{key}")
+    ax.set_xlabel("circumferential wave number n")
+    ax.set_ylabel("natural frequency (Hz)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax
+
+
+def _deformed_meridian(res: Any, row: int, mode: int, scale: float) -> tuple[Any, Any, Any]:
+    d = res.displacements(row, mode)
+    psi = res.node_psi
+    t = np.stack([np.cos(psi), np.sin(psi)])
+    nrm = np.stack([np.sin(psi), -np.cos(psi)])
+    amp = max(np.max(np.abs(d["w"])), np.max(np.abs(d["u"])), np.max(np.abs(d["v"])), 1e-300)
+    span = max(np.ptp(res.node_r), np.ptp(res.node_z), 1e-12)
+    k = scale * span / amp
+    dr = k * (d["u"] * t[0] + d["w"] * nrm[0])
+    dz = k * (d["u"] * t[1] + d["w"] * nrm[1])
+    return dr, dz, k * d["v"]
+
+
+def shell_mode(res: Any, row: int, mode: int, *, ax: Any = None, scale: float = 0.15) -> Any:
+    """One mode on the meridian: the undeformed (dashed) and deformed section in the (r, z)
+    plane at theta = 0, and the amplitudes w, u, v along s in an inset-free second axis when
+    ``ax`` is None. ``scale`` is the largest displacement as a fraction of the section's size.
+    """
+    plt = _pyplot()
+    if ax is None:
+        _, (ax, ax2) = plt.subplots(1, 2, figsize=(9.6, 4.6))
+    else:
+        ax2 = None
+    dr, dz, _ = _deformed_meridian(res, row, mode, scale)
+    ax.plot(res.node_r, res.node_z, "--", color="0.6")
+    ax.plot(res.node_r + dr, res.node_z + dz, "o-", color="tab:blue", ms=3)
+    ax.set_aspect("equal")
+    ax.set_xlabel("r (m)")
+    ax.set_ylabel("z (m)")
+    n, fam = int(res.harmonics[row]), str(res.families[row])
+    f = float(res.frequencies_hz[row, mode])
+    ax.set_title(
+        f"n = {n} ({fam}), {f:.1f} Hz, mw = {res.mw[row, mode]}, mv = {res.mv[row, mode]}",
+        fontsize="medium",
+    )
+    if ax2 is not None:
+        d = res.displacements(row, mode)
+        for name in ("w", "u", "v"):
+            ax2.plot(res.node_s, d[name], "o-", ms=3, label=name)
+        ax2.set_xlabel("meridional arc length s (m)")
+        ax2.set_ylabel("amplitude (mass-normalised)")
+        ax2.grid(True, alpha=0.3)
+        ax2.legend()
+    return ax
+
+
+def shell_mode_3d(
+    res: Any, row: int, mode: int, *, ax: Any = None, scale: float = 0.15, n_theta: int = 73
+) -> Any:
+    """A 3-D view of one mode: the surface of revolution displaced by ``w, u ~ cos n theta`` and
+    ``v ~ sin n theta`` (swapped for the ``"sin"`` family), coloured by the normal displacement.
+    """
+    plt = _pyplot()
+    if ax is None:
+        fig = plt.figure(figsize=(6.4, 6.0))
+        ax = fig.add_subplot(projection="3d")
+    n = int(res.harmonics[row])
+    th = np.linspace(0.0, 2.0 * math.pi, n_theta)[None, :]
+    c, s = (np.cos(n * th), np.sin(n * th))
+    if str(res.families[row]) == "sin":
+        c, s = s, c
+    dr, dz, dv = _deformed_meridian(res, row, mode, scale)
+    rr = res.node_r[:, None] + dr[:, None] * c
+    zz = res.node_z[:, None] + dz[:, None] * c
+    vv = dv[:, None] * s
+    x = rr * np.cos(th) - vv * np.sin(th)
+    y = rr * np.sin(th) + vv * np.cos(th)
+    w = res.displacements(row, mode)["w"][:, None] * c
+    wmax = max(float(np.max(np.abs(w))), 1e-300)
+    colours = plt.get_cmap("coolwarm")(0.5 + 0.5 * w / wmax)
+    ax.plot_surface(
+        x,
+        y,
+        np.broadcast_to(zz, x.shape),
+        facecolors=colours,
+        linewidth=0,
+        antialiased=True,
+        shade=False,
+    )
+    ax.set_box_aspect((1, 1, max(np.ptp(res.node_z), 1e-3) / max(2 * res.node_r.max(), 1e-3)))
+    ax.set_title(f"n = {n}, {float(res.frequencies_hz[row, mode]):.1f} Hz", fontsize="medium")
+    ax.set_axis_off()
+    return ax

@@ -1,0 +1,470 @@
+"""The shell-of-revolution finite element model (Kung, Soedel & Yang 1986, section 3), linear.
+
+A meridian of straight lines and circular arcs (:class:`Line`, :class:`Arc`, joined smoothly),
+one :class:`Wall` per segment (the zones: [A], [B], [D] and mass moments, from plies or given),
+elements per segment, boundary conditions by dof name, and linear constraints between dof. The
+element is the paper's: 12 dof (w, u, v, beta, du/ds, dv/ds at each end circle), cubic Hermite
+along the meridian, harmonic n around it, Sanders' thin-shell theory, consistent mass. The
+element matrices, assembly and eigen-solve run in Rust (:mod:`tirefe._core`).
+
+Conventions: ``s`` is the meridional arc length from the first point; ``psi`` the angle of the
+tangent to the radial direction (dr/ds = cos psi, dz/ds = sin psi); the normal is
+(sin psi, -cos psi) in (r, z), outward on a sphere traversed counter-clockwise. Displacements:
+``u`` meridional, ``v`` circumferential, ``w`` normal. Harmonic family ``"cos"``:
+``w, u ~ cos n theta``, ``v ~ sin n theta`` (at n = 0: the meridional family, v = 0); family
+``"sin"``: the other (at n = 0: the torsional family, v only). For walls without 16/26 terms the
+two families have the same frequencies at n >= 1. SI units throughout; frequencies in Hz.
+
+Example: a shear-diaphragm cylinder (R = 1 m, L = 4 m, h = 0.05 m, steel)
+
+>>> import math
+>>> steel = Wall.isotropic(E=2.0e11, nu=0.3, h=0.05, rho=7850.0)
+>>> cyl = ShellModel([Line((1.0, 0.0), (1.0, 4.0))], steel, elements=24,
+...                  bcs={"start": "shear_diaphragm", "end": "shear_diaphragm"})
+>>> res = cyl.modes(n=2, k=1)
+>>> omega = 2 * math.pi * res.frequencies_hz[0, 0]
+>>> round(float(omega * math.sqrt(7850.0 * (1 - 0.3**2) / 2.0e11)), 5)  # Sanders: 0.121268
+0.12127
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from . import _validation as check
+
+Point = tuple[float, float]
+
+#: Dof names at a node, in the element's order.
+DOF_NAMES = ("w", "u", "v", "beta", "du", "dv")
+#: Named sets of dof for boundary conditions.
+BC_NAMES = ("clamped", "fixed", "hinged", "shear_diaphragm", "free")
+
+
+def _point(name: str, p: Any) -> Point:
+    try:
+        r, z = p
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {p!r} must be a point (r, z)") from None
+    return (check.finite(f"{name}[0] (r)", r), check.finite(f"{name}[1] (z)", z))
+
+
+@dataclass(frozen=True)
+class Line:
+    """A straight meridian segment from ``start`` to ``end``, points (r, z) in m."""
+
+    start: Point
+    end: Point
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "start", _point("Line.start", self.start))
+        object.__setattr__(self, "end", _point("Line.end", self.end))
+
+    def _spec(self) -> tuple[str, list[float]]:
+        return ("line", [*self.start, *self.end])
+
+    def length(self) -> float:
+        """Arc length, m."""
+        return math.dist(self.start, self.end)
+
+
+@dataclass(frozen=True)
+class Arc:
+    """A circular-arc meridian segment from ``start`` to ``end`` (points (r, z), m).
+
+    Give its ``centre``, or its ``radius`` (then the minor arc of that radius). ``ccw``: counter
+    clockwise in the (r, z) plane (r to the right, z up), which makes 1/R1 = +1/radius.
+    """
+
+    start: Point
+    end: Point
+    centre: Point | None = None
+    radius: float | None = None
+    ccw: bool = True
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "start", _point("Arc.start", self.start))
+        object.__setattr__(self, "end", _point("Arc.end", self.end))
+        if (self.centre is None) == (self.radius is None):
+            raise ValueError("Arc: give exactly one of centre and radius")
+        if self.centre is not None:
+            object.__setattr__(self, "centre", _point("Arc.centre", self.centre))
+        else:
+            object.__setattr__(self, "radius", check.positive("Arc.radius", self.radius))
+            object.__setattr__(self, "centre", self._centre_from_radius())
+
+    def _centre_from_radius(self) -> Point:
+        (r0, z0), (r1, z1) = self.start, self.end
+        chord = math.dist(self.start, self.end)
+        if chord == 0.0:
+            raise ValueError("Arc: start and end coincide (zero-length arc)")
+        half = 0.5 * chord
+        assert self.radius is not None
+        if half > self.radius * (1 + 1e-12):
+            raise ValueError(
+                f"Arc.radius = {self.radius} does not fit its end points (half chord {half})"
+            )
+        h = math.sqrt(max(self.radius**2 - half**2, 0.0))
+        left = (-(z1 - z0) / chord, (r1 - r0) / chord)
+        sign = 1.0 if self.ccw else -1.0
+        return (0.5 * (r0 + r1) + sign * h * left[0], 0.5 * (z0 + z1) + sign * h * left[1])
+
+    def _spec(self) -> tuple[str, list[float]]:
+        assert self.centre is not None
+        return ("arc", [*self.start, *self.end, *self.centre, 1.0 if self.ccw else 0.0])
+
+    def length(self) -> float:
+        """Arc length, m."""
+        assert self.centre is not None
+        a0 = math.atan2(self.start[1] - self.centre[1], self.start[0] - self.centre[0])
+        a1 = math.atan2(self.end[1] - self.centre[1], self.end[0] - self.centre[0])
+        sweep = (a1 - a0) % (2 * math.pi) if self.ccw else (a0 - a1) % (2 * math.pi)
+        return math.dist(self.start, self.centre) * sweep
+
+
+Segment = Line | Arc
+
+
+@dataclass(frozen=True)
+class Ply:
+    """One orthotropic ply: moduli in Pa, thickness in m, fibre angle in rad (from the meridian
+    towards the circumference), density in kg/m^3."""
+
+    E1: float
+    E2: float
+    G12: float
+    nu12: float
+    thickness: float
+    density: float
+    angle: float = 0.0
+
+    @classmethod
+    def isotropic(cls, E: float, nu: float, thickness: float, density: float) -> Ply:
+        """An isotropic ply."""
+        return cls(
+            E1=E, E2=E, G12=E / (2 * (1 + nu)), nu12=nu, thickness=thickness, density=density
+        )
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A shell wall: ``A`` (N/m), ``B`` (N), ``D`` (N m), 3x3 in the order (s, theta, s-theta)
+    with engineering shear, and the mass moments ``I0`` (kg/m^2), ``I1`` (kg/m), ``I2`` (kg)
+    about the mid-surface (z along the normal).
+
+    Build it with :meth:`isotropic`, :meth:`from_plies` (classical lamination theory, plies
+    listed from the inner surface outward) or :meth:`from_abd`. Walls are validated on
+    construction: [A B; B D] positive definite, I0 > 0; A16, A26, B16, B26, D16, D26 must vanish
+    (they would couple the cos and sin families, which this version rejects rather than drop).
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    D: np.ndarray
+    I0: float
+    I1: float = 0.0
+    I2: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("A", "B", "D"):
+            m = np.asarray(getattr(self, name), dtype=float)
+            if m.shape != (3, 3):
+                raise ValueError(f"Wall.{name} has shape {m.shape}; it must be 3x3")
+            m = m.copy()
+            m.setflags(write=False)
+            object.__setattr__(self, name, m)
+        object.__setattr__(self, "I0", check.positive("Wall.I0", self.I0))
+        object.__setattr__(self, "I1", check.finite("Wall.I1", self.I1))
+        object.__setattr__(self, "I2", check.nonnegative("Wall.I2", self.I2))
+        _core.check_wall(
+            self.A.tolist(), self.B.tolist(), self.D.tolist(), [self.I0, self.I1, self.I2]
+        )
+
+    @classmethod
+    def from_abd(cls, A: Any, B: Any, D: Any, I0: float, I1: float = 0.0, I2: float = 0.0) -> Wall:
+        """A wall from its stiffness matrices and mass moments, given directly."""
+        return cls(np.asarray(A, float), np.asarray(B, float), np.asarray(D, float), I0, I1, I2)
+
+    @classmethod
+    def from_plies(cls, plies: Sequence[Ply]) -> Wall:
+        """Classical lamination theory; plies from the inner surface (opposite the normal)."""
+        if not plies:
+            raise ValueError("plies is empty: a wall needs at least one ply")
+        a, b, d, mass = _core.laminate(
+            [(p.E1, p.E2, p.G12, p.nu12, p.thickness, p.angle, p.density) for p in plies]
+        )
+        return cls(np.array(a), np.array(b), np.array(d), *mass)
+
+    @classmethod
+    def isotropic(cls, E: float, nu: float, h: float, rho: float) -> Wall:
+        """A homogeneous isotropic wall of modulus E (Pa), Poisson ratio nu, thickness h (m)
+        and density rho (kg/m^3)."""
+        for name, v in (("E", E), ("h", h), ("rho", rho)):
+            check.positive(name, v)
+        check.in_open_interval("nu", nu, -1.0, 0.5)
+        return cls.from_plies([Ply.isotropic(E, nu, h, rho)])
+
+    def _spec(self) -> tuple[list[list[float]], list[list[float]], list[list[float]], list[float]]:
+        return (self.A.tolist(), self.B.tolist(), self.D.tolist(), [self.I0, self.I1, self.I2])
+
+
+@dataclass(frozen=True)
+class Constraint:
+    """A linear constraint ``x_slave = sum(c * x_master)`` between dof, each given as
+    ``(node, dof_name)``; dof names are ``w, u, v, beta, du, dv``."""
+
+    slave: tuple[int, str]
+    masters: tuple[tuple[int, str, float], ...] = ()
+
+
+@dataclass(frozen=True)
+class ShellModes:
+    """Modes of a shell model: one row per (harmonic, family), ``k`` modes per row.
+
+    Attributes
+    ----------
+    harmonics, families : the n and the family (``"cos"`` or ``"sin"``) of each row.
+    frequencies_hz, eigenvalues : shape (rows, k); eigenvalues are omega^2 in (rad/s)^2.
+    dominant : shape (rows, k), ``"w"``, ``"u"`` or ``"v"``: the component with the largest
+        mass-weighted share (``shares``, shape (rows, k, 3), sums to 1 over w, u, v).
+    mw, mv : shape (rows, k): meridional half-waves of w and of v, the paper's labels. The count
+        is one more than the number of sign changes of the nodal values along the meridian,
+        ignoring nodes where the component is below 1e-3 of its largest magnitude; 0 when the
+        component vanishes.
+    shapes : shape (rows, k, nodes, 6) (dof w, u, v, beta, du, dv at each node), M-orthonormal;
+        ``None`` when not kept.
+    node_s, node_r, node_z, node_psi : the nodes along the meridian.
+    """
+
+    harmonics: np.ndarray
+    families: np.ndarray
+    frequencies_hz: np.ndarray
+    eigenvalues: np.ndarray
+    dominant: np.ndarray
+    shares: np.ndarray
+    mw: np.ndarray
+    mv: np.ndarray
+    shapes: np.ndarray | None
+    node_s: np.ndarray
+    node_r: np.ndarray
+    node_z: np.ndarray
+    node_psi: np.ndarray
+    element_zone: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+
+    def row(self, n: int, family: str = "cos") -> int:
+        """The row index of harmonic ``n`` in ``family``."""
+        hits = np.flatnonzero((self.harmonics == n) & (self.families == family))
+        if hits.size == 0:
+            raise KeyError(f"no row for n = {n}, family = {family!r}")
+        return int(hits[0])
+
+    def displacements(self, row: int, mode: int) -> dict[str, np.ndarray]:
+        """Nodal amplitudes ``w``, ``u``, ``v`` (and ``beta``, ``du``, ``dv``) of one mode."""
+        if self.shapes is None:
+            raise ValueError("the mode shapes were not kept (modes(..., keep_shapes=False))")
+        x = self.shapes[row, mode]
+        return {name: x[:, i] for i, name in enumerate(DOF_NAMES)}
+
+    def to_records(self) -> list[dict[str, Any]]:
+        """One dict per mode: n, family, mode, frequency_hz, dominant, mw, mv."""
+        out = []
+        for i, (n, fam) in enumerate(zip(self.harmonics, self.families)):
+            for j in range(self.frequencies_hz.shape[1]):
+                out.append(
+                    {
+                        "n": int(n),
+                        "family": str(fam),
+                        "mode": j,
+                        "frequency_hz": float(self.frequencies_hz[i, j]),
+                        "dominant": str(self.dominant[i, j]),
+                        "mw": int(self.mw[i, j]),
+                        "mv": int(self.mv[i, j]),
+                    }
+                )
+        return out
+
+    def to_dataframe(self) -> Any:
+        """The modes as a ``pandas.DataFrame`` (needs pandas), one row per mode."""
+        try:
+            import pandas as pd
+        except ImportError as exc:  # pragma: no cover
+            raise ImportError("to_dataframe() needs pandas: pip install pandas") from exc
+        return pd.DataFrame.from_records(self.to_records())
+
+
+def _node_index(key: Any, n_nodes: int) -> int:
+    if key == "start":
+        return 0
+    if key == "end":
+        return n_nodes - 1
+    if isinstance(key, numbers.Integral) and not isinstance(key, bool):
+        idx = int(key)
+        if not -n_nodes <= idx < n_nodes:
+            raise ValueError(f"bcs: node {idx} does not exist (the mesh has {n_nodes} nodes)")
+        return idx % n_nodes
+    raise ValueError(f"bcs: key {key!r} must be 'start', 'end' or a node index")
+
+
+@dataclass(frozen=True)
+class ShellModel:
+    """A linear shell-of-revolution model.
+
+    Parameters
+    ----------
+    segments : the meridian, :class:`Line` and :class:`Arc` pieces joined smoothly (a slope
+        jump is rejected in this version), points (r, z) in m. A meridian may start or end on
+        the axis (r = 0): the regularity conditions per harmonic are then applied there.
+    walls : one :class:`Wall` per segment (the zones), or one wall for all.
+    elements : elements per segment: an int for all, or a list with an int or
+        ``(count, grading)`` per segment (grading = last/first element length).
+    bcs : boundary conditions: ``{node: spec}`` with node ``"start"``, ``"end"`` or an index,
+        spec a name from :data:`BC_NAMES` or dof names (``w, u, v, beta, du, dv``) or a list of
+        them. ``"clamped"`` fixes all six dof, ``"fixed"`` w, u, v, beta, ``"hinged"`` w, u, v,
+        ``"shear_diaphragm"`` w, v.
+    constraints : linear constraints between dof (:class:`Constraint`).
+    gauss_points : Gauss-Legendre points per element (8 integrates lines and arcs to
+        round-off).
+    rotary_inertia : include the I1, I2 terms in the mass matrix.
+    """
+
+    segments: Sequence[Segment]
+    walls: Wall | Sequence[Wall]
+    elements: int | Sequence[int | tuple[int, float]] = 10
+    bcs: Mapping[Any, str | Sequence[str]] = field(default_factory=dict)
+    constraints: Sequence[Constraint] = ()
+    gauss_points: int = 8
+    rotary_inertia: bool = False
+
+    def __post_init__(self) -> None:
+        segs = tuple(self.segments)
+        if not segs:
+            raise ValueError("segments is empty: the meridian needs at least one Line or Arc")
+        for i, s in enumerate(segs):
+            if not isinstance(s, (Line, Arc)):
+                raise ValueError(f"segments[{i}] = {s!r} is not a Line or an Arc")
+        object.__setattr__(self, "segments", segs)
+        walls = (self.walls,) * len(segs) if isinstance(self.walls, Wall) else tuple(self.walls)
+        if len(walls) != len(segs):
+            raise ValueError(
+                f"walls: {len(walls)} given for {len(segs)} segments; give one per "
+                "segment or a single wall"
+            )
+        for i, w in enumerate(walls):
+            if not isinstance(w, Wall):
+                raise ValueError(f"walls[{i}] = {w!r} is not a Wall")
+        object.__setattr__(self, "walls", walls)
+        object.__setattr__(self, "_mesh", self._mesh_spec())
+        nodes = _core.shell_mesh([s._spec() for s in segs], self._mesh)  # type: ignore[attr-defined]
+        object.__setattr__(self, "_nodes", nodes)
+        for node, spec in dict(self.bcs).items():
+            names = [spec] if isinstance(spec, str) else list(spec)
+            for name in names:
+                if name not in BC_NAMES and name not in DOF_NAMES:
+                    raise ValueError(
+                        f"bcs[{node!r}]: unknown condition {name!r}; use one of "
+                        f"{BC_NAMES} or dof names {DOF_NAMES}"
+                    )
+            _node_index(node, self.n_nodes)
+        if (
+            isinstance(self.gauss_points, bool)
+            or not isinstance(self.gauss_points, int)
+            or not (1 <= self.gauss_points <= 32)
+        ):
+            raise ValueError(f"gauss_points = {self.gauss_points!r} must be an integer in 1..32")
+
+    def _mesh_spec(self) -> list[tuple[int, float]]:
+        nseg = len(self.segments)
+        items = [self.elements] * nseg if isinstance(self.elements, int) else list(self.elements)
+        if len(items) != nseg:
+            raise ValueError(f"elements: {len(items)} entries for {nseg} segments")
+        out = []
+        for i, item in enumerate(items):
+            count, grading = (item, 1.0) if isinstance(item, numbers.Integral) else item
+            if isinstance(count, bool) or not isinstance(count, numbers.Integral) or count < 1:
+                raise ValueError(f"elements[{i}] = {count!r} must be an integer >= 1")
+            out.append((int(count), check.positive(f"elements[{i}] grading", grading)))
+        return out
+
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes along the meridian."""
+        return len(self._nodes["s"])  # type: ignore[attr-defined]
+
+    @property
+    def nodes(self) -> dict[str, np.ndarray]:
+        """The mesh: node ``s``, ``r``, ``z`` (m), ``psi`` (rad) and ``element_zone`` (the
+        segment of each element)."""
+        d = self._nodes  # type: ignore[attr-defined]
+        return {k: np.array(v) for k, v in d.items()}
+
+    def _bc_spec(self) -> list[tuple[int, list[str]]]:
+        out = []
+        for node, spec in dict(self.bcs).items():
+            names = [spec] if isinstance(spec, str) else list(spec)
+            out.append((_node_index(node, self.n_nodes), names))
+        return out
+
+    def modes(
+        self,
+        n: int | Iterable[int] = 0,
+        k: int = 10,
+        *,
+        family: str = "auto",
+        keep_shapes: bool = True,
+    ) -> ShellModes:
+        """The lowest ``k`` modes of every harmonic in ``n``.
+
+        ``family``: ``"auto"`` (the ``"cos"`` family for every n, plus the torsional ``"sin"``
+        family at n = 0, so both n = 0 families are reported), ``"cos"``, ``"sin"`` or
+        ``"both"``. ``keep_shapes=False`` drops the mode shapes to save memory.
+        """
+        ns = check.harmonics("n", n)
+        if isinstance(k, bool) or not isinstance(k, int) or k < 1:
+            raise ValueError(f"k = {k!r} must be an integer >= 1")
+        check.choice("family", family, ("auto", "cos", "sin", "both"))
+        rows: list[tuple[int, str]] = []
+        for nn in ns:
+            if family in ("cos", "sin"):
+                rows.append((nn, family))
+            elif family == "both" or nn == 0:
+                rows += [(nn, "cos"), (nn, "sin")]
+            else:
+                rows.append((nn, "cos"))
+        nodes, out = _core.shell_modes(
+            [s._spec() for s in self.segments],
+            [w._spec() for w in self.walls],
+            self._mesh,
+            self._bc_spec(),  # type: ignore[attr-defined]
+            [(c.slave[0], c.slave[1], [tuple(m) for m in c.masters]) for c in self.constraints],
+            [r[0] for r in rows],
+            [r[1] for r in rows],
+            k,
+            gauss_points=self.gauss_points,
+            rotary_inertia=self.rotary_inertia,
+            keep_shapes=keep_shapes,
+        )
+        nn = len(nodes["s"])
+        shapes = np.stack([d["shapes"].reshape(k, nn, 6) for d in out]) if keep_shapes else None
+        return ShellModes(
+            harmonics=np.array([d["n"] for d in out]),
+            families=np.array([d["family"] for d in out]),
+            frequencies_hz=np.stack([d["frequencies_hz"] for d in out]),
+            eigenvalues=np.stack([d["eigenvalues"] for d in out]),
+            dominant=np.array([d["dominant"] for d in out]),
+            shares=np.stack([d["shares"] for d in out]),
+            mw=np.array([d["half_waves_w"] for d in out]),
+            mv=np.array([d["half_waves_v"] for d in out]),
+            shapes=shapes,
+            node_s=nodes["s"],
+            node_r=nodes["r"],
+            node_z=nodes["z"],
+            node_psi=nodes["psi"],
+            element_zone=np.array(nodes["element_zone"]),
+        )

@@ -1,0 +1,275 @@
+"""The shell-of-revolution model through the public Python API, against published/exact values.
+
+Sources and tolerances (shared/docs/validation-cases.md): B1 exact Sanders values of the
+shear-diaphragm cylinder, 6 digits, checked to 0.05 % (issue 3); G Navier values of cross-ply
+cylinders, 6 digits, 0.05 %; C1/C2 exact plate roots, 0.1 % (thin plate h/a = 0.01, where
+Kirchhoff theory holds to about 1e-5); D1 sphere closed form, 0.05 %; B2 clamped cylinder, the
+independent Sanders FE values to 0.05 % and ADINA's table within 0.5 % (its stated spread).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from tirefe.shell import Arc, Constraint, Line, Ply, ShellModel, Wall
+
+NU = 0.3
+SD = {"start": "shear_diaphragm", "end": "shear_diaphragm"}
+
+
+def omega_shell(res, R, rho, E, nu=NU):
+    return 2 * math.pi * res.frequencies_hz * R * math.sqrt(rho * (1 - nu**2) / E)
+
+
+def lowest_with(res, row, mw=None, dominant=None):
+    for j in range(res.frequencies_hz.shape[1]):
+        if (mw is None or res.mw[row, j] == mw) and (
+            dominant is None or res.dominant[row, j] == dominant
+        ):
+            return j
+    raise AssertionError("no such mode")
+
+
+@pytest.mark.parametrize(
+    ("r_over_h", "l_over_r", "n", "expected"),
+    [
+        (20, 4, 1, 0.256959),
+        (20, 4, 2, 0.121268),
+        (20, 4, 3, 0.130244),
+        (20, 4, 5, 0.348428),
+        (500, 1, 4, 0.354120),
+        (20, 20, 1, 0.016103),
+        (20, 20, 3, 0.109812),
+    ],
+)
+def test_shear_diaphragm_cylinder_sanders(r_over_h, l_over_r, n, expected):
+    E, rho = 2.0e11, 7850.0
+    wall = Wall.isotropic(E=E, nu=NU, h=1.0 / r_over_h, rho=rho)
+    cyl = ShellModel([Line((1.0, 0.0), (1.0, float(l_over_r)))], wall, elements=24, bcs=SD)
+    res = cyl.modes(n=n, k=4)
+    j = lowest_with(res, 0, mw=1)
+    assert omega_shell(res, 1.0, rho, E)[0, j] == pytest.approx(expected, rel=5e-4)
+
+
+def test_loy_lam_shu_series():
+    # h/R = 0.01, L/R = 20, m = 1; Love/Sanders [DER] column (agrees with the published GDQ
+    # values to 1-2 units of the 6th digit).
+    expected = [
+        0.016101,
+        0.009378,
+        0.022103,
+        0.042094,
+        0.068007,
+        0.099729,
+        0.137238,
+        0.180527,
+        0.229593,
+        0.284435,
+    ]
+    E, rho = 2.0e11, 7850.0
+    wall = Wall.isotropic(E=E, nu=NU, h=0.01, rho=rho)
+    cyl = ShellModel([Line((1.0, 0.0), (1.0, 20.0))], wall, elements=24, bcs=SD)
+    res = cyl.modes(n=range(1, 11), k=3)
+    om = omega_shell(res, 1.0, rho, E)
+    got = [om[i, lowest_with(res, i, mw=1)] for i in range(10)]
+    assert np.allclose(got, expected, rtol=5e-4)
+
+
+@pytest.mark.parametrize(
+    ("layup", "expected"),
+    [
+        ("0/90/0", [0.334199, 0.196963, 0.130376, 0.108761, 0.123884, 0.163703]),
+        ("0/90", [0.330734, 0.191180, 0.130885, 0.133222, 0.182326, 0.258075]),
+        ("90/0", [0.332328, 0.192989, 0.133161, 0.136105, 0.185550, 0.261736]),
+    ],
+)
+def test_cross_ply_cylinders_navier(layup, expected):
+    # R/h = 100, L/R = 5, E1/E2 = 40, G12/E2 = 0.6, nu12 = 0.25; plies inner to outer,
+    # angle 0 = fibres along the meridian. [0/90] vs [90/0] checks the sign of [B].
+    e2, rho, h = 1.0e9, 1000.0, 0.01
+    angles = [0.0 if a == "0" else math.pi / 2 for a in layup.split("/")]
+    plies = [
+        Ply(
+            E1=40 * e2,
+            E2=e2,
+            G12=0.6 * e2,
+            nu12=0.25,
+            thickness=h / len(angles),
+            density=rho,
+            angle=a,
+        )
+        for a in angles
+    ]
+    cyl = ShellModel([Line((1.0, 0.0), (1.0, 5.0))], Wall.from_plies(plies), elements=30, bcs=SD)
+    res = cyl.modes(n=range(1, 7), k=3)
+    got = [
+        2 * math.pi * res.frequencies_hz[i, lowest_with(res, i, mw=1)] * math.sqrt(rho / e2)
+        for i in range(6)
+    ]
+    assert np.allclose(got, expected, rtol=5e-4)
+
+
+def plate_lambda2(res, a, wall, E, h):
+    D = E * h**3 / (12 * (1 - NU**2))
+    return 2 * math.pi * res.frequencies_hz * a**2 * math.sqrt(wall.I0 / D)
+
+
+@pytest.mark.parametrize(
+    ("bcs", "expected"),
+    [
+        ({"start": "fixed"}, [13.0243, 13.2898, 14.7038, 18.5620, 25.5958]),  # C-F
+        ({"end": "fixed"}, [17.7145, 22.0146, 32.1155, 45.8122, 63.0180]),  # F-C
+        ({"start": "fixed", "end": "fixed"}, [89.2508, 90.2303, 93.3212, 98.9280, 107.5670]),
+        ({"start": "hinged", "end": "hinged"}, [40.0431, 41.7973, 47.0887, 55.9566, 68.3792]),
+    ],
+)
+def test_annular_plates(bcs, expected):
+    E, h = 2.0e11, 0.01
+    wall = Wall.isotropic(E=E, nu=NU, h=h, rho=7800.0)
+    plate = ShellModel([Line((0.5, 0.0), (1.0, 0.0))], wall, elements=16, bcs=bcs)
+    res = plate.modes(n=range(5), k=6, family="cos")
+    lam = plate_lambda2(res, 1.0, wall, E, h)
+    got = [lam[i, lowest_with(res, i, dominant="w")] for i in range(5)]
+    assert np.allclose(got, expected, rtol=1e-3)
+
+
+def test_solid_clamped_circular_plate_through_the_centre():
+    E, h = 2.0e11, 0.01
+    wall = Wall.isotropic(E=E, nu=NU, h=h, rho=7800.0)
+    plate = ShellModel([Line((0.0, 0.0), (1.0, 0.0))], wall, elements=20, bcs={"end": "fixed"})
+    res = plate.modes(n=range(4), k=6, family="cos")
+    lam = plate_lambda2(res, 1.0, wall, E, h)
+    bending = [[lam[i, j] for j in range(6) if res.dominant[i, j] == "w"] for i in range(4)]
+    assert bending[0][:2] == pytest.approx([10.2158, 39.7711], rel=1e-3)  # (0,0), (0,1)
+    assert [b[0] for b in bending[1:]] == pytest.approx([21.2604, 34.8770, 51.0300], rel=1e-3)
+
+
+def test_complete_sphere_is_degenerate_in_n():
+    E, rho = 2.0e11, 7800.0
+    wall = Wall.isotropic(E=E, nu=NU, h=0.01, rho=rho)
+    sphere = ShellModel([Arc((0.0, -1.0), (0.0, 1.0), centre=(0.0, 0.0))], wall, elements=48)
+    res = sphere.modes(n=range(4), k=6, family="cos")
+    om = omega_shell(res, 1.0, rho, E)
+    bending = [0.70101, 0.83039, 0.88200, 0.90890]
+    assert om[0, 0] < 1e-3 * om[0, 1]  # n = 0: the axial rigid translation
+    assert om[0, 1:5] == pytest.approx(bending, rel=5e-4)
+    assert np.all(om[1, :2] < 1e-3 * om[1, 2])  # n = 1: translation and tilt
+    assert om[1, 2:6] == pytest.approx(bending, rel=5e-4)
+    assert om[2, :4] == pytest.approx(bending, rel=5e-4)
+    assert om[3, :3] == pytest.approx(bending[1:], rel=5e-4)
+
+
+def test_clamped_cylinder_against_adina_and_sanders_fe():
+    # B2: R = 0.1 m, L = 0.4 m, h = 1 mm, steel; edges clamped (w = u = v = beta = 0).
+    wall = Wall.isotropic(E=200e9, nu=NU, h=0.001, rho=7800.0)
+    cyl = ShellModel(
+        [Line((0.1, 0.0), (0.1, 0.4))], wall, elements=40, bcs={"start": "fixed", "end": "fixed"}
+    )
+    res = cyl.modes(n=range(1, 9), k=3)
+    f = np.sort(res.frequencies_hz.ravel())[:10]
+    sanders_fe = [675.6, 707.5, 894.1, 904.2, 1145.7, 1152.3, 1195.1, 1341.2, 1386.1, 1451.8]
+    adina = [676.3, 708.7, 894.7, 906.5, 1148, 1155, 1199, 1346, 1388, 1452]
+    assert np.allclose(f, sanders_fe, rtol=5e-4)
+    assert np.allclose(f, adina, rtol=5e-3)
+
+
+def test_free_cylinder_rigid_body_modes():
+    E, rho = 2.0e11, 7850.0
+    wall = Wall.isotropic(E=E, nu=NU, h=0.02, rho=rho)
+    cyl = ShellModel([Line((1.0, 0.0), (1.0, 2.0))], wall, elements=12)
+    res = cyl.modes(n=[0, 1], k=4)
+    f = res.frequencies_hz
+    n0, tors, n1 = res.row(0, "cos"), res.row(0, "sin"), res.row(1, "cos")
+    assert f[n0, 0] < 1e-6 * f[n0, 1]  # axial translation
+    assert f[tors, 0] < 1e-6 * f[tors, 1]  # rotation about the axis
+    assert np.all(f[n1, :2] < 1e-6 * f[n1, 2])  # lateral translation and tilt
+
+
+def test_results_object_and_linear_constraints():
+    wall = Wall.isotropic(E=2.0e11, nu=NU, h=0.02, rho=7850.0)
+    cyl = ShellModel([Line((1.0, 0.0), (1.0, 2.0))], wall, elements=(8,), bcs=SD)
+    res = cyl.modes(n=[0, 2], k=3)
+    assert list(res.harmonics) == [0, 0, 2] and list(res.families) == ["cos", "sin", "cos"]
+    d = res.displacements(res.row(2), 0)
+    assert d["w"].shape == (9,) and abs(d["w"][0]) < 1e-12  # shear diaphragm: w = 0
+    # Tie u at the end to u at the start: the axial rigid mode stays, others stiffen or not.
+    tied = ShellModel(
+        [Line((1.0, 0.0), (1.0, 2.0))],
+        wall,
+        elements=8,
+        bcs=SD,
+        constraints=[Constraint((8, "u"), ((0, "u", 1.0),))],
+    )
+    t = tied.modes(n=2, k=3)
+    assert np.all(t.frequencies_hz[0] >= res.frequencies_hz[res.row(2)] * (1 - 1e-12))
+    assert len(res.to_records()) == 9
+    lean = cyl.modes(n=2, k=2, keep_shapes=False)
+    assert lean.shapes is None
+
+
+def test_mesh_convergence_rate():
+    # Cubic Hermite elements: eigenvalue error O(h^4) for bending-dominated modes (measured
+    # 4.1 in the Rust suite); the frequency error must fall at least 2^3.5 per halving.
+    E, rho = 2.0e11, 7850.0
+    wall = Wall.isotropic(E=E, nu=NU, h=0.05, rho=rho)
+    errors = []
+    for ne in (3, 6, 12):
+        cyl = ShellModel([Line((1.0, 0.0), (1.0, 1.0))], wall, elements=ne, bcs=SD)
+        res = cyl.modes(n=3, k=1)
+        ref = ShellModel([Line((1.0, 0.0), (1.0, 1.0))], wall, elements=48, bcs=SD)
+        errors.append(abs(res.frequencies_hz[0, 0] / ref.modes(n=3, k=1).frequencies_hz[0, 0] - 1))
+    rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(rates > 3.5), rates
+
+
+@pytest.mark.parametrize(
+    ("build", "words"),
+    [
+        (lambda w: ShellModel([], w), "segments is empty"),
+        (lambda w: ShellModel([Line((1, 0), (1, 0))], w), "segment 0"),
+        (lambda w: ShellModel([Line((1, 0), (1, 1)), Line((1, 1.1), (1, 2))], w), "segment 1"),
+        (lambda w: ShellModel([Line((1, 0), (1, 1)), Line((1, 1), (2, 1))], w), "segment 1"),
+        (
+            lambda w: ShellModel([Line((1, 0), (1, 1))], w, bcs={"start": "glued"}),
+            "unknown condition 'glued'",
+        ),
+        (
+            lambda w: ShellModel([Line((1, 0), (1, 1))], w, elements=4, bcs={7: "clamped"}),
+            "node 7 does not exist",
+        ),
+        (lambda w: ShellModel([Line((1, 0), (1, 1))], [w, w]), "2 given for 1 segments"),
+        (lambda w: ShellModel([Line((1, 0), (1, 1))], w, elements=0), "must be an integer >= 1"),
+        (lambda w: Arc((1, 0), (1, 1), radius=0.1), "does not fit its end points"),
+        (lambda w: ShellModel([Line((1, 0), (1, 1))], w).modes(n=-1), "must be an integer >= 0"),
+        (lambda w: ShellModel([Line((1, 0), (1, 1))], w).modes(n=1, k=0), "k = 0 must be"),
+        (
+            lambda w: ShellModel(
+                [Line((1, 0), (1, 1))],
+                w,
+                elements=2,
+                constraints=[Constraint((9, "u"), ((0, "u", 1.0),))],
+            ).modes(n=1),
+            "node 9",
+        ),
+        (lambda w: Wall.isotropic(E=1e9, nu=0.3, h=-0.01, rho=1000.0), "h = -0.01 must be > 0"),
+        (
+            lambda w: Wall.from_abd(np.eye(3), np.zeros((3, 3)), -np.eye(3), I0=1.0),
+            "not positive definite",
+        ),
+        (
+            lambda w: Wall.from_abd(np.eye(3), np.zeros((3, 3)), np.eye(3), I0=0.0),
+            "Wall.I0 = 0.0 must be > 0",
+        ),
+        (
+            lambda w: Wall.from_plies(
+                [Ply(E1=4e10, E2=1e9, G12=6e8, nu12=0.25, thickness=0.01, density=1e3, angle=0.5)]
+            ),
+            "couples the cos and sin",
+        ),
+    ],
+)
+def test_bad_input_is_rejected_before_any_solve(build, words):
+    wall = Wall.isotropic(E=2e11, nu=0.3, h=0.01, rho=7800.0)
+    with pytest.raises(ValueError, match=words):
+        build(wall)
