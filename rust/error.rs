@@ -29,8 +29,36 @@ pub enum CoreError {
         value: usize,
         rule: String,
     },
-    /// An eigen-decomposition did not converge.
-    NoConvergence { what: &'static str },
+    /// An eigen-decomposition did not converge: `converged` of the `requested` eigenpairs met
+    /// the tolerance after `iterations` iterations (restart cycles for the Lanczos solver; 0
+    /// when the solver does not report them).
+    NoConvergence {
+        what: &'static str,
+        converged: usize,
+        requested: usize,
+        iterations: usize,
+    },
+    /// A real-valued solver parameter is out of its domain.
+    InvalidParameter {
+        what: &'static str,
+        value: f64,
+        rule: &'static str,
+    },
+    /// A nonzero entry of a matrix lies outside the stated half-bandwidth.
+    OutsideBand {
+        what: &'static str,
+        row: usize,
+        col: usize,
+        half_bandwidth: usize,
+    },
+    /// The shifted matrix K - sigma M is not positive definite (its Cholesky factorisation met a
+    /// non-positive pivot), so the shift does not lie below the lowest eigenvalue. `attempts`
+    /// counts the shifts tried (each further down), `sigma` is the last one.
+    ShiftNotBelowSpectrum {
+        sigma: f64,
+        pivot: usize,
+        attempts: usize,
+    },
     /// A meridian segment (index into the segment list) is degenerate or does not fit its
     /// neighbours.
     InvalidGeometry { segment: usize, reason: String },
@@ -82,7 +110,45 @@ impl fmt::Display for CoreError {
             CoreError::OutOfRange { what, value, rule } => {
                 write!(f, "{what} = {value} is out of range: {rule}")
             }
-            CoreError::NoConvergence { what } => write!(f, "{what} did not converge"),
+            CoreError::NoConvergence {
+                what,
+                converged,
+                requested,
+                iterations,
+            } => {
+                write!(
+                    f,
+                    "{what} did not converge: {converged} of {requested} eigenpairs met the \
+                     tolerance"
+                )?;
+                if *iterations > 0 {
+                    write!(f, " after {iterations} iterations")?;
+                }
+                Ok(())
+            }
+            CoreError::InvalidParameter { what, value, rule } => {
+                write!(f, "{what} = {value:e} is invalid: {rule}")
+            }
+            CoreError::OutsideBand {
+                what,
+                row,
+                col,
+                half_bandwidth,
+            } => write!(
+                f,
+                "{what}: entry ({row}, {col}) lies outside the half-bandwidth {half_bandwidth} \
+                 (|row - col| > {half_bandwidth}) but is nonzero or out of range"
+            ),
+            CoreError::ShiftNotBelowSpectrum {
+                sigma,
+                pivot,
+                attempts,
+            } => write!(
+                f,
+                "K - sigma M is not positive definite for the shift sigma = {sigma:.6e} \
+                 (Cholesky pivot {pivot} is not positive; {attempts} shift(s) tried): the shift \
+                 must lie below the lowest eigenvalue; pass a lower sigma"
+            ),
             CoreError::InvalidGeometry { segment, reason } => {
                 write!(f, "meridian segment {segment}: {reason}")
             }

@@ -12,7 +12,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::eigen;
+use crate::eigen::{self, EigenOptions, Method};
 use crate::error::CoreError;
 use crate::shell::{
     BoundaryCondition, Component, Dof, DofRef, ElementOptions, Family, LinearConstraint,
@@ -233,12 +233,23 @@ fn nodes_dict<'py>(
     mesh: &Mesh,
 ) -> PyResult<Bound<'py, PyDict>> {
     let nodes = PyDict::new(py);
-    let psi: Vec<f64> = mesh.node_s.iter().map(|&s| meridian.eval(s).psi).collect();
+    let psi: Vec<f64> = mesh
+        .node_s
+        .iter()
+        .zip(&mesh.node_segment)
+        .map(|(&s, &seg)| meridian.eval_in_segment(seg, s).psi)
+        .collect();
     nodes.set_item("s", PyArray1::from_slice(py, &mesh.node_s))?;
     nodes.set_item("r", PyArray1::from_slice(py, &mesh.node_r))?;
     nodes.set_item("z", PyArray1::from_slice(py, &mesh.node_z))?;
     nodes.set_item("psi", PyArray1::from_vec(py, psi))?;
     nodes.set_item("element_zone", mesh.element_zones())?;
+    let kinks: Vec<(usize, usize, f64)> = mesh
+        .kinks
+        .iter()
+        .map(|k| (k.before, k.after, k.angle))
+        .collect();
+    nodes.set_item("kinks", kinks)?;
     Ok(nodes)
 }
 
@@ -294,7 +305,7 @@ struct HarmonicModes {
 /// torsional family). SI units.
 #[pyfunction]
 #[pyo3(signature = (segments, walls, mesh, bcs, constraints, harmonics, families, k,
-                    gauss_points=8, rotary_inertia=false, keep_shapes=true))]
+                    gauss_points=8, rotary_inertia=false, keep_shapes=true, solver="auto"))]
 #[allow(clippy::too_many_arguments)]
 fn shell_modes<'py>(
     py: Python<'py>,
@@ -309,7 +320,22 @@ fn shell_modes<'py>(
     gauss_points: usize,
     rotary_inertia: bool,
     keep_shapes: bool,
+    solver: &str,
 ) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
+    let method = match solver {
+        "auto" => Method::Auto,
+        "dense" => Method::Dense,
+        "shift_invert" => Method::ShiftInvert,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "solver = {other:?} must be 'auto', 'dense' or 'shift_invert'"
+            )))
+        }
+    };
+    let eigen_options = EigenOptions {
+        method,
+        ..Default::default()
+    };
     if harmonics.len() != families.len() {
         return Err(PyValueError::new_err(format!(
             "harmonics and families differ in length ({} and {})",
@@ -340,7 +366,7 @@ fn shell_modes<'py>(
         let model = spec.build()?;
         let mut out = Vec::with_capacity(harmonics.len());
         for (&n, &family) in harmonics.iter().zip(&fams) {
-            let m = model.modes(n, family, k)?;
+            let m = model.modes_with(n, family, k, &eigen_options)?;
             out.push(HarmonicModes {
                 n,
                 family: if family == Family::Cosine {

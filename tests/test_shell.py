@@ -229,7 +229,13 @@ def test_mesh_convergence_rate():
         (lambda w: ShellModel([], w), "segments is empty"),
         (lambda w: ShellModel([Line((1, 0), (1, 0))], w), "segment 0"),
         (lambda w: ShellModel([Line((1, 0), (1, 1)), Line((1, 1.1), (1, 2))], w), "segment 1"),
-        (lambda w: ShellModel([Line((1, 0), (1, 1)), Line((1, 1), (2, 1))], w), "segment 1"),
+        (lambda w: ShellModel([Line((1, 0), (1, 1)), Line((1, 1), (1, 0.5))], w), "folds back"),
+        (
+            lambda w: ShellModel(
+                [Line((1, 0), (1, 2)), Line((1, 2), (2, 1)), Line((2, 1), (0.5, 1))], w
+            ),
+            "crosses itself",
+        ),
         (
             lambda w: ShellModel([Line((1, 0), (1, 1))], w, bcs={"start": "glued"}),
             "unknown condition 'glued'",
@@ -273,3 +279,50 @@ def test_bad_input_is_rejected_before_any_solve(build, words):
     wall = Wall.isotropic(E=2e11, nu=0.3, h=0.01, rho=7800.0)
     with pytest.raises(ValueError, match=words):
         build(wall)
+
+
+def test_kinked_meridian_flange_clamps_the_cylinder():
+    # A cylinder whose end meets a 1e4 times stiffer annular plate at a 90 degree kink, the
+    # plate clamped at its inner edge: the cylinder end is then practically clamped (1 %).
+    soft = Wall.isotropic(E=2.0e11, nu=NU, h=0.02, rho=7850.0)
+    hard = Wall.isotropic(E=2.0e15, nu=NU, h=0.02, rho=7850.0)
+    hat = ShellModel(
+        [Line((1.0, 0.0), (1.0, 1.0)), Line((1.0, 1.0), (0.5, 1.0))],
+        [soft, hard],
+        elements=[16, 16],
+        bcs={"start": "shear_diaphragm", "end": "fixed"},
+    )
+    ((before, after, angle),) = hat.nodes["kinks"]
+    assert (before, after) == (16, 17) and angle == pytest.approx(math.pi / 2, rel=1e-14)
+    ref = ShellModel(
+        [Line((1.0, 0.0), (1.0, 1.0))],
+        soft,
+        elements=16,
+        bcs={"start": "shear_diaphragm", "end": "fixed"},
+    )
+    a, b = hat.modes(n=range(2, 5), k=1), ref.modes(n=range(2, 5), k=1)
+    assert np.allclose(a.frequencies_hz, b.frequencies_hz, rtol=1e-2)
+
+
+def test_dense_and_shift_invert_solvers_agree():
+    # Issue 3: both paths exact to 1e-8 relative against each other.
+    wall = Wall.isotropic(E=2.0e11, nu=NU, h=0.01, rho=7850.0)
+    cyl = ShellModel([Line((1.0, 0.0), (1.0, 4.0))], wall, elements=60, bcs=SD)
+    dense = cyl.modes(n=[0, 1, 3], k=8, solver="dense")
+    lanczos = cyl.modes(n=[0, 1, 3], k=8, solver="shift_invert")
+    f_d, f_l = dense.frequencies_hz, lanczos.frequencies_hz
+    big = f_d > 1e-6 * f_d.max()
+    assert np.allclose(f_d[big], f_l[big], rtol=1e-8)
+    assert np.all(f_l[~big] < 1e-6 * f_d.max())
+
+
+def test_fine_meshes_of_thin_shells_stay_accurate():
+    # h/R = 0.01 on 120 elements: a reduction with the Cholesky factor of M loses the lowest
+    # modes here (they drifted to 663 Hz and then 0 Hz); the shift-invert reductions keep them.
+    wall = Wall.isotropic(E=200e9, nu=NU, h=0.001, rho=7800.0)
+    cyl = ShellModel(
+        [Line((0.1, 0.0), (0.1, 0.4))], wall, elements=120, bcs={"start": "fixed", "end": "fixed"}
+    )
+    for solver in ("dense", "shift_invert"):
+        res = cyl.modes(n=[4, 5], k=1, solver=solver)
+        assert res.frequencies_hz[:, 0] == pytest.approx([675.6, 707.5], rel=5e-4)

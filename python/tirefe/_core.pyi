@@ -46,5 +46,6 @@ def shell_modes(
     gauss_points: int = 8,
     rotary_inertia: bool = False,
     keep_shapes: bool = True,
+    solver: str = "auto",
 ) -> tuple[Nodes, list[dict[str, object]]]:
     """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""

@@ -1,6 +1,7 @@
 """The shell-of-revolution finite element model (Kung, Soedel & Yang 1986, section 3), linear.
 
-A meridian of straight lines and circular arcs (:class:`Line`, :class:`Arc`, joined smoothly),
+A meridian of straight lines and circular arcs (:class:`Line`, :class:`Arc`, joined smoothly or
+with a kink),
 one :class:`Wall` per segment (the zones: [A], [B], [D] and mass moments, from plies or given),
 elements per segment, boundary conditions by dof name, and linear constraints between dof. The
 element is the paper's: 12 dof (w, u, v, beta, du/ds, dv/ds at each end circle), cubic Hermite
@@ -318,8 +319,10 @@ class ShellModel:
 
     Parameters
     ----------
-    segments : the meridian, :class:`Line` and :class:`Arc` pieces joined smoothly (a slope
-        jump is rejected in this version), points (r, z) in m. A meridian may start or end on
+    segments : the meridian, :class:`Line` and :class:`Arc` pieces, each starting where the
+        previous one ends, points (r, z) in m. A slope jump between pieces is a kink: the mesh
+        gives the joint two nodes, tied so that the displacement vector, v and the meridional
+        rotation are continuous (u and w turn with the tangent). A meridian may start or end on
         the axis (r = 0): the regularity conditions per harmonic are then applied there.
     walls : one :class:`Wall` per segment (the zones), or one wall for all.
     elements : elements per segment: an int for all, or a list with an int or
@@ -399,10 +402,11 @@ class ShellModel:
 
     @property
     def nodes(self) -> dict[str, np.ndarray]:
-        """The mesh: node ``s``, ``r``, ``z`` (m), ``psi`` (rad) and ``element_zone`` (the
-        segment of each element)."""
+        """The mesh: node ``s``, ``r``, ``z`` (m), ``psi`` (rad), ``element_zone`` (the segment
+        of each element) and ``kinks`` (``(node before, node after, angle)`` per kinked
+        joint)."""
         d = self._nodes  # type: ignore[attr-defined]
-        return {k: np.array(v) for k, v in d.items()}
+        return {k: (list(v) if k == "kinks" else np.array(v)) for k, v in d.items()}
 
     def _bc_spec(self) -> list[tuple[int, list[str]]]:
         out = []
@@ -418,17 +422,22 @@ class ShellModel:
         *,
         family: str = "auto",
         keep_shapes: bool = True,
+        solver: str = "auto",
     ) -> ShellModes:
         """The lowest ``k`` modes of every harmonic in ``n``.
 
         ``family``: ``"auto"`` (the ``"cos"`` family for every n, plus the torsional ``"sin"``
         family at n = 0, so both n = 0 families are reported), ``"cos"``, ``"sin"`` or
-        ``"both"``. ``keep_shapes=False`` drops the mode shapes to save memory.
+        ``"both"``. ``keep_shapes=False`` drops the mode shapes to save memory. ``solver``:
+        ``"dense"`` (a dense shift-invert reduction, all pairs, O(dof^3)), ``"shift_invert"``
+        (banded Cholesky of K - sigma M and block Lanczos, O(dof b^2)) or ``"auto"`` (dense up
+        to 250 dof); both are exact to round-off and agree to 1e-8.
         """
         ns = check.harmonics("n", n)
         if isinstance(k, bool) or not isinstance(k, int) or k < 1:
             raise ValueError(f"k = {k!r} must be an integer >= 1")
         check.choice("family", family, ("auto", "cos", "sin", "both"))
+        check.choice("solver", solver, ("auto", "dense", "shift_invert"))
         rows: list[tuple[int, str]] = []
         for nn in ns:
             if family in ("cos", "sin"):
@@ -449,6 +458,7 @@ class ShellModel:
             gauss_points=self.gauss_points,
             rotary_inertia=self.rotary_inertia,
             keep_shapes=keep_shapes,
+            solver=solver,
         )
         nn = len(nodes["s"])
         shapes = np.stack([d["shapes"].reshape(k, nn, 6) for d in out]) if keep_shapes else None

@@ -160,6 +160,50 @@ pub struct Meridian {
     segments: Vec<Segment>,
     data: Vec<SegmentData>,
     scale: f64,
+    /// Tangent jump psi_start(i) - psi_end(i - 1) at the start of each segment (0 for the
+    /// first and for smooth joints).
+    kinks: Vec<f64>,
+}
+
+/// Largest kink (rad): a sharper one folds the meridian back onto itself.
+pub const MAX_KINK: f64 = PI - 1e-3;
+
+/// Whether the straight pieces pq and rt meet (cross, touch or overlap), to a length `tol`.
+fn pieces_meet(p: Point, q: Point, r: Point, t: Point, tol: f64) -> bool {
+    let cross = |a: Point, b: Point, c: Point| {
+        let l = (b[0] - a[0]).hypot(b[1] - a[1]);
+        // Signed distance of c from the line ab (ab of length l > 0 here).
+        ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) / l
+    };
+    let within = |a: Point, b: Point, c: Point| {
+        c[0] >= a[0].min(b[0]) - tol
+            && c[0] <= a[0].max(b[0]) + tol
+            && c[1] >= a[1].min(b[1]) - tol
+            && c[1] <= a[1].max(b[1]) + tol
+    };
+    let (d1, d2, d3, d4) = (
+        cross(p, q, r),
+        cross(p, q, t),
+        cross(r, t, p),
+        cross(r, t, q),
+    );
+    let side = |d: f64| {
+        if d > tol {
+            1
+        } else if d < -tol {
+            -1
+        } else {
+            0
+        }
+    };
+    let (s1, s2, s3, s4) = (side(d1), side(d2), side(d3), side(d4));
+    if s1 * s2 < 0 && s3 * s4 < 0 {
+        return true;
+    }
+    (s1 == 0 && within(p, q, r))
+        || (s2 == 0 && within(p, q, t))
+        || (s3 == 0 && within(r, t, p))
+        || (s4 == 0 && within(r, t, q))
 }
 
 fn wrap_positive(a: f64) -> f64 {
@@ -178,8 +222,10 @@ impl Meridian {
     /// Errors ([`CoreError::InvalidGeometry`] naming the segment): no segments, non-finite
     /// coordinates, coincident end points (zero length), an arc whose centre is not equidistant
     /// from its end points, consecutive segments that do not join (gap above 1e-9 of the
-    /// meridian's size), a kink between segments (not supported yet), a meridian that crosses
-    /// to r < 0, or one that touches the axis anywhere but at its two ends.
+    /// meridian's size), a kink so sharp that the meridian folds back (above [`MAX_KINK`]), a
+    /// meridian that crosses to r < 0, one that touches the axis anywhere but at its two ends,
+    /// or one that crosses itself. Kinks (slope jumps between segments) are recorded: the mesh
+    /// gives the joint two nodes that the model ties together.
     pub fn new(segments: Vec<Segment>) -> Result<Self, CoreError> {
         if segments.is_empty() {
             return Err(CoreError::InvalidGeometry {
@@ -215,6 +261,7 @@ impl Meridian {
             }
         }
         let mut data = Vec::with_capacity(segments.len());
+        let mut kinks = Vec::with_capacity(segments.len());
         let mut s0 = 0.0;
         let mut prev_end_psi: Option<f64> = None;
         let tol = JOIN_TOLERANCE * scale;
@@ -320,13 +367,17 @@ impl Meridian {
                     )));
                 }
                 let jump = psi_start - prev_end_psi.unwrap_or(psi_start);
-                if jump.abs() > KINK_TOLERANCE {
+                if jump.abs() > MAX_KINK {
                     return Err(bad(format!(
-                        "kink of {jump:.6e} rad to segment {}: the tangent must be continuous \
-                         (kinks are not supported in this version)",
+                        "kink of {jump:.6} rad to segment {}: the meridian folds back onto itself",
                         i - 1
                     )));
                 }
+                kinks.push(if jump.abs() > KINK_TOLERANCE {
+                    jump
+                } else {
+                    0.0
+                });
                 if start[0].abs() <= tol {
                     return Err(bad(
                         "the joint with the previous segment lies on the axis; poles are allowed \
@@ -334,6 +385,9 @@ impl Meridian {
                             .into(),
                     ));
                 }
+            }
+            if i == 0 {
+                kinks.push(0.0);
             }
             data.push(SegmentData {
                 kind,
@@ -345,11 +399,57 @@ impl Meridian {
             s0 += length;
             prev_end_psi = Some(psi_end);
         }
-        Ok(Self {
+        let meridian = Self {
             segments,
             data,
             scale,
-        })
+            kinks,
+        };
+        meridian.check_self_intersection()?;
+        Ok(meridian)
+    }
+
+    /// Reject a meridian that crosses itself: non-adjacent pieces of a fine polyline through
+    /// the exact geometry must not intersect.
+    fn check_self_intersection(&self) -> Result<(), CoreError> {
+        const PER_SEGMENT: usize = 48;
+        let total = self.length();
+        let mut pts: Vec<(Point, usize)> = Vec::new();
+        for i in 0..self.n_segments() {
+            let (a, b) = self.segment_range(i);
+            for k in 0..=PER_SEGMENT {
+                if i > 0 && k == 0 {
+                    continue;
+                }
+                let s = a + (b - a) * k as f64 / PER_SEGMENT as f64;
+                let p = self.eval_in_segment(i, s);
+                pts.push(([p.r, p.z], i));
+            }
+        }
+        let tol = 1e-10 * total;
+        for i in 0..pts.len() - 1 {
+            for j in (i + 2)..pts.len() - 1 {
+                let closed = i == 0 && j + 2 == pts.len();
+                let (p, q, r, t) = (pts[i].0, pts[i + 1].0, pts[j].0, pts[j + 1].0);
+                if !closed && pieces_meet(p, q, r, t, tol) {
+                    return Err(CoreError::InvalidGeometry {
+                        segment: pts[j].1,
+                        reason: format!(
+                            "the meridian crosses itself (segment {} meets segment {} near \
+                             r = {:.6}, z = {:.6})",
+                            pts[j].1, pts[i].1, r[0], r[1]
+                        ),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Tangent jump (rad) at the start of segment `i`: psi_start(i) - psi_end(i - 1); 0 for
+    /// the first segment and for smooth joints.
+    pub fn kink(&self, i: usize) -> f64 {
+        self.kinks[i]
     }
 
     /// The segments as given.
@@ -576,10 +676,24 @@ mod tests {
         let (_, r) =
             reason(Segment::arc_with_radius(3, [0.0, 0.0], [3.0, 0.0], 1.0, true).unwrap_err());
         assert!(r.contains("does not fit"), "{r}");
+        // A 45 degree kink is recorded; a fold back onto the previous segment is rejected.
+        let m = Meridian::new(vec![l([1.0, 0.0], [1.0, 1.0]), l([1.0, 1.0], [2.0, 2.0])]).unwrap();
+        assert_eq!(m.kink(0), 0.0);
+        assert!((m.kink(1) + std::f64::consts::FRAC_PI_4).abs() < 1e-15);
         let (i, r) = reason(
-            Meridian::new(vec![l([1.0, 0.0], [1.0, 1.0]), l([1.0, 1.0], [2.0, 2.0])]).unwrap_err(),
+            Meridian::new(vec![l([1.0, 0.0], [1.0, 1.0]), l([1.0, 1.0], [1.0, 0.5])]).unwrap_err(),
         );
-        assert!(i == 1 && r.contains("kink"), "{r}");
+        assert!(i == 1 && r.contains("folds back"), "{r}");
+        // A meridian that crosses itself.
+        let (i, r) = reason(
+            Meridian::new(vec![
+                l([1.0, 0.0], [1.0, 2.0]),
+                l([1.0, 2.0], [2.0, 1.0]),
+                l([2.0, 1.0], [0.5, 1.0]),
+            ])
+            .unwrap_err(),
+        );
+        assert!(i == 2 && r.contains("crosses itself"), "{r}");
         let (_, r) = reason(Meridian::new(vec![l([1.0, 0.0], [-1.0, 0.0])]).unwrap_err());
         assert!(r.contains("r < 0"), "{r}");
         let (_, r) = reason(

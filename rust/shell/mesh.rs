@@ -43,7 +43,20 @@ pub struct Mesh {
     pub node_s: Vec<f64>,
     pub node_r: Vec<f64>,
     pub node_z: Vec<f64>,
+    /// The segment each node is evaluated in (at a kink the two joint nodes differ).
+    pub node_segment: Vec<usize>,
     pub elements: Vec<MeshElement>,
+    /// Kinked joints: the end node of one segment, the start node of the next (same point),
+    /// and the tangent jump psi_after - psi_before (rad).
+    pub kinks: Vec<Kink>,
+}
+
+/// A kinked joint of the mesh: two nodes at one point, tied by the model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kink {
+    pub before: usize,
+    pub after: usize,
+    pub angle: f64,
 }
 
 impl Mesh {
@@ -60,7 +73,9 @@ impl Mesh {
             });
         }
         let mut node_s = vec![0.0];
+        let mut node_segment = vec![0];
         let mut elements = Vec::new();
+        let mut kinks = Vec::new();
         for (zone, sm) in spec.iter().enumerate() {
             if sm.elements == 0 {
                 return Err(CoreError::InvalidMesh {
@@ -75,6 +90,17 @@ impl Mesh {
                 });
             }
             let (s0, s1) = meridian.segment_range(zone);
+            let angle = meridian.kink(zone);
+            if angle != 0.0 {
+                // A second node at the joint, evaluated in this segment.
+                kinks.push(Kink {
+                    before: node_s.len() - 1,
+                    after: node_s.len(),
+                    angle,
+                });
+                node_s.push(s0);
+                node_segment.push(zone);
+            }
             let len = s1 - s0;
             let ne = sm.elements;
             let q = if ne > 1 {
@@ -93,6 +119,7 @@ impl Mesh {
                 let a = node_s.len() - 1;
                 let next = if e + 1 == ne { s1 } else { s + h };
                 node_s.push(next);
+                node_segment.push(zone);
                 elements.push(MeshElement {
                     nodes: [a, a + 1],
                     zone,
@@ -104,8 +131,8 @@ impl Mesh {
         }
         let mut node_r = Vec::with_capacity(node_s.len());
         let mut node_z = Vec::with_capacity(node_s.len());
-        for &s in &node_s {
-            let p = meridian.eval(s);
+        for (&s, &seg) in node_s.iter().zip(&node_segment) {
+            let p = meridian.eval_in_segment(seg, s);
             node_r.push(p.r);
             node_z.push(p.z);
         }
@@ -113,7 +140,9 @@ impl Mesh {
             node_s,
             node_r,
             node_z,
+            node_segment,
             elements,
+            kinks,
         })
     }
 

@@ -26,5 +26,5 @@ pub use constraints::{BoundaryCondition, Dof, DofRef, LinearConstraint, Reductio
 pub use element::{ElementOptions, Family, Harmonic};
 pub use geometry::{Meridian, MeridianPoint, Segment};
 pub use laminate::{MassMoments, Ply, Wall};
-pub use mesh::{Mesh, SegmentMesh};
+pub use mesh::{Kink, Mesh, SegmentMesh};
 pub use model::{Component, ModeLabel, Modes, ShellModel};

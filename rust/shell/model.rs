@@ -11,7 +11,7 @@ use super::geometry::Meridian;
 use super::laminate::Wall;
 use super::mesh::{Mesh, SegmentMesh};
 use super::quadrature::{GaussLegendre, MAX_POINTS};
-use crate::eigen::generalized_eigh;
+use crate::eigen::{lowest_eigenpairs, EigenOptions};
 use crate::error::CoreError;
 
 /// Meridian, walls (one per segment: the zones), mesh, boundary conditions, user constraints.
@@ -216,6 +216,24 @@ impl ShellModel {
         (fixed, cons)
     }
 
+    /// The ties of the two nodes at each kinked joint: the displacement vector, v and the
+    /// meridional rotation are continuous; u and w turn with the tangent (by the jump angle d):
+    /// u_b = cos(d) u_a - sin(d) w_a, w_b = sin(d) u_a + cos(d) w_a, v_b = v_a,
+    /// beta_b = beta_a. The derivative dof du/ds, dv/ds stay independent on each side.
+    fn kink_constraints(&self) -> Vec<ConstraintRow> {
+        let mut cons = Vec::new();
+        for k in &self.mesh.kinks {
+            let ga = |d: Dof| NODE_DOF * k.before + d.index();
+            let gb = |d: Dof| NODE_DOF * k.after + d.index();
+            let (sn, cs) = k.angle.sin_cos();
+            cons.push((gb(Dof::U), vec![(ga(Dof::U), cs), (ga(Dof::W), -sn)]));
+            cons.push((gb(Dof::W), vec![(ga(Dof::U), sn), (ga(Dof::W), cs)]));
+            cons.push((gb(Dof::V), vec![(ga(Dof::V), 1.0)]));
+            cons.push((gb(Dof::Beta), vec![(ga(Dof::Beta), 1.0)]));
+        }
+        cons
+    }
+
     /// The elimination for harmonic `h`: boundary conditions, the dof the family lacks, axis
     /// regularity and the user constraints.
     pub fn reduction(&self, h: Harmonic) -> Result<Reduction, CoreError> {
@@ -233,6 +251,7 @@ impl ShellModel {
         }
         let (reg_fixed, mut cons) = self.regularity(h);
         fixed.extend(reg_fixed);
+        cons.extend(self.kink_constraints());
         for c in &self.constraints {
             cons.push((
                 c.slave.global(),
@@ -249,6 +268,18 @@ impl ShellModel {
     /// Errors: `k` = 0 or more than the reduced dof ([`CoreError::OutOfRange`]), and those of
     /// the eigen-solve (a singular mass: every dof must carry mass).
     pub fn modes(&self, n: u32, family: Family, k: usize) -> Result<Modes, CoreError> {
+        self.modes_with(n, family, k, &EigenOptions::default())
+    }
+
+    /// [`ShellModel::modes`] with a choice of eigen-solver (dense or banded shift-invert
+    /// Lanczos; `Auto` picks dense for small problems).
+    pub fn modes_with(
+        &self,
+        n: u32,
+        family: Family,
+        k: usize,
+        solver: &EigenOptions,
+    ) -> Result<Modes, CoreError> {
         let h = Harmonic { n, family };
         let red = self.reduction(h)?;
         if k == 0 || k > red.n_reduced() {
@@ -265,7 +296,7 @@ impl ShellModel {
         let kr = red.reduce_matrix(&g.k);
         let mr = red.reduce_matrix(&g.m);
         let hb = half_bandwidth(&[&kr, &mr]);
-        let eig = generalized_eigh(kr.as_ref(), mr.as_ref())?;
+        let eig = lowest_eigenpairs(kr.as_ref(), mr.as_ref(), hb, k, solver)?;
         let mut eigenvalues = Vec::with_capacity(k);
         let mut shapes = Vec::with_capacity(k);
         let mut labels = Vec::with_capacity(k);

@@ -558,3 +558,133 @@ fn rotary_inertia_option_lowers_frequencies_slightly() {
         })
         .is_err());
 }
+
+/// A cylinder (r = 1, z from 0 to 1) joined at z = 1 with a kink of -90 degrees to an annular
+/// plate running inward to r = 0.5: a "hat" section.
+fn hat(plate_modulus: f64, plate_bc: Option<&str>, kink_offset: f64) -> ShellModel {
+    let (c, s) = (kink_offset.cos(), kink_offset.sin());
+    // The plate leaves the joint at -90 + offset degrees from the cylinder's +z tangent.
+    let end = [1.0 - 0.5 * c, 1.0 - 0.5 * s];
+    let m = Meridian::new(vec![
+        Segment::line([1.0, 0.0], [1.0, 1.0]),
+        Segment::line([1.0, 1.0], end),
+    ])
+    .unwrap();
+    let shell = Wall::isotropic(1.0, NU, 0.02, 1.0).unwrap();
+    let plate = Wall::isotropic(plate_modulus, NU, 0.02, 1.0).unwrap();
+    let mut bcs = vec![BoundaryCondition::new(0, &["shear_diaphragm"]).unwrap()];
+    if let Some(bc) = plate_bc {
+        bcs.push(BoundaryCondition::new(2 * 16 + 1, &[bc]).unwrap());
+    }
+    ShellModel::new(
+        m,
+        vec![shell, plate],
+        &[SegmentMesh::uniform(16), SegmentMesh::uniform(16)],
+        bcs,
+        vec![],
+    )
+    .unwrap()
+}
+
+#[test]
+fn kinked_joint_has_two_tied_nodes() {
+    let model = hat(1.0, None, 0.0);
+    assert_eq!(model.mesh.kinks.len(), 1);
+    let k = model.mesh.kinks[0];
+    assert_eq!((k.before, k.after), (16, 17));
+    assert!((k.angle - std::f64::consts::FRAC_PI_2).abs() < 1e-14);
+    assert_eq!(model.mesh.n_nodes(), 34);
+    assert_eq!(model.mesh.node_r[16], model.mesh.node_r[17]);
+    assert_eq!(model.mesh.node_z[16], model.mesh.node_z[17]);
+}
+
+#[test]
+fn free_kinked_shell_keeps_rigid_body_modes() {
+    // A free hat section (no BC at all): n = 0 axial translation and torsion, n = 1 lateral
+    // translation and tilt at 0 Hz, to the precision of the straight elements (1e-6 of the first
+    // elastic frequency, the requirement). This checks the rotation of u, w at the kink.
+    let m = Meridian::new(vec![
+        Segment::line([1.0, 0.0], [1.0, 1.0]),
+        Segment::line([1.0, 1.0], [0.5, 1.0]),
+    ])
+    .unwrap();
+    let wall = Wall::isotropic(1.0, NU, 0.02, 1.0).unwrap();
+    let model = ShellModel::new(
+        m,
+        vec![wall, wall],
+        &[SegmentMesh::uniform(10), SegmentMesh::uniform(6)],
+        vec![],
+        vec![],
+    )
+    .unwrap();
+    for (n, family, rigid) in [
+        (0, Family::Cosine, 1),
+        (0, Family::Sine, 1),
+        (1, Family::Cosine, 2),
+    ] {
+        let modes = model.modes(n, family, rigid + 1).unwrap();
+        let f = &modes.frequencies_hz;
+        for j in 0..rigid {
+            assert!(f[j] < 1e-6 * f[rigid], "n = {n}, {family:?}: {f:?}");
+        }
+    }
+}
+
+#[test]
+fn stiff_clamped_flange_acts_as_a_clamped_end() {
+    // The hat with a plate 1e4 times stiffer, clamped at its inner edge, holds the cylinder's
+    // end like a clamp: the cylinder's lowest n = 2..4 frequencies approach those of the same
+    // cylinder with w = u = v = beta = 0 at z = 1. The flange's own flexibility leaves a
+    // difference of order (E_shell/E_plate)^(1/4) of the end effect: 1 % asserted.
+    let stiff = hat(1.0e4, Some("fixed"), 0.0);
+    let m = Meridian::new(vec![Segment::line([1.0, 0.0], [1.0, 1.0])]).unwrap();
+    let wall = Wall::isotropic(1.0, NU, 0.02, 1.0).unwrap();
+    let clamped = ShellModel::new(
+        m,
+        vec![wall],
+        &[SegmentMesh::uniform(16)],
+        vec![
+            BoundaryCondition::new(0, &["shear_diaphragm"]).unwrap(),
+            BoundaryCondition::new(16, &["fixed"]).unwrap(),
+        ],
+        vec![],
+    )
+    .unwrap();
+    for n in 2..5 {
+        let a = stiff.modes(n, Family::Cosine, 1).unwrap().frequencies_hz[0];
+        let b = clamped.modes(n, Family::Cosine, 1).unwrap().frequencies_hz[0];
+        assert!(rel(a, b) < 1e-2, "n = {n}: flange {a}, clamped {b}");
+    }
+}
+
+#[test]
+fn vanishing_kink_tends_to_the_smooth_joint() {
+    // Two collinear lines declared with a tiny kink: the tie with cos(d) ~ 1 reproduces the
+    // single line to O(d); d = 1e-7 rad (just above the kink tolerance 1e-8).
+    let d: f64 = 1e-7;
+    let m = Meridian::new(vec![
+        Segment::line([1.0, 0.0], [1.0, 1.0]),
+        Segment::line([1.0, 1.0], [1.0 - d.sin(), 1.0 + d.cos()]),
+    ])
+    .unwrap();
+    assert!(rel(m.kink(1), d) < 1e-6);
+    let wall = Wall::isotropic(1.0, NU, 0.05, 1.0).unwrap();
+    let sd = |node| BoundaryCondition::new(node, &["shear_diaphragm"]).unwrap();
+    let kinked = ShellModel::new(
+        m,
+        vec![wall, wall],
+        &[SegmentMesh::uniform(12), SegmentMesh::uniform(12)],
+        vec![sd(0), sd(25)],
+        vec![],
+    )
+    .unwrap();
+    let smooth = cylinder(20.0, 2.0, 24, "shear_diaphragm");
+    for n in [0, 2, 5] {
+        let a = kinked.modes(n, Family::Cosine, 3).unwrap().frequencies_hz;
+        let b = smooth.modes(n, Family::Cosine, 3).unwrap().frequencies_hz;
+        for (x, y) in a.iter().zip(&b) {
+            // Measured: 1e-8 to 1e-7 (the kink angle, and du/ds, dv/ds left free on each side).
+            assert!(rel(*x, *y) < 1e-6 || y.abs() < 1e-6, "n = {n}: {x} vs {y}");
+        }
+    }
+}

@@ -1,0 +1,196 @@
+//! One entry point for the lowest eigenpairs of a banded symmetric-definite pencil, choosing the
+//! dense or the shift-invert solver.
+
+use faer::MatRef;
+
+use super::banded::SymBand;
+use super::dense::{lowest_dense_shift_invert, GeneralizedEigen};
+use super::shift_invert::{shift_invert_lowest, ShiftInvertOptions};
+use crate::error::CoreError;
+
+/// [`Method::Auto`] uses the dense solver up to this many dof and shift-invert above.
+///
+/// Measured with the ignored test `timing_dense_vs_shift_invert` in `shift_invert.rs`
+/// (release build, 2-core machine, FE-like random pencil of stack-notes 7.2, half-bandwidth 11,
+/// 10 modes; best of 5): dense / shift-invert 0.6 / 6.0 ms at 60 dof, 3.5 / 6.8 at 120,
+/// 6.4 / 8.6 at 180, 12.6 / 16.9 at 240, 21.6 / 15.2 at 300, 543 / 86 at 1002. The crossover
+/// lies between 240 and 300 dof. This random pencil has a tightly clustered low spectrum (the
+/// worst case for Lanczos: 20-40 restarts); the shell pencils converge in a few restarts, so
+/// 250 errs on the side of dense, which also returns every pair exactly to round-off.
+pub const AUTO_DENSE_MAX_DOF: usize = 250;
+
+/// Which solver [`lowest_eigenpairs`] uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Dense up to [`AUTO_DENSE_MAX_DOF`] dof, or when more than a fifth of all pairs are
+    /// wanted (the Krylov basis would then span much of the space); shift-invert otherwise.
+    #[default]
+    Auto,
+    /// [`crate::eigen::dense::lowest_dense_shift_invert`]: a dense shift-invert reduction, O(n^3).
+    Dense,
+    /// [`shift_invert_lowest`]: banded shift-invert block Lanczos.
+    ShiftInvert,
+}
+
+/// Options of [`lowest_eigenpairs`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EigenOptions {
+    pub method: Method,
+    /// Used by the shift-invert solver (shift, tolerances, Krylov dimension, ...).
+    pub shift_invert: ShiftInvertOptions,
+}
+
+/// The method [`Method::Auto`] resolves to for `n` dof and `count` wanted pairs.
+pub fn auto_method(n: usize, count: usize) -> Method {
+    if n <= AUTO_DENSE_MAX_DOF || 5 * count > n {
+        Method::Dense
+    } else {
+        Method::ShiftInvert
+    }
+}
+
+/// The lowest `count` eigenpairs of K x = lambda M x: eigenvalues ascending, eigenvectors
+/// (n x count) M-orthonormal. K and M are dense, symmetric, with every nonzero within
+/// `half_bandwidth` of the diagonal; M is positive definite.
+///
+/// The inputs are validated the same way whichever method runs.
+///
+/// Errors: shapes ([`CoreError::Shape`]), NaN/inf ([`CoreError::NotFinite`]), asymmetry
+/// ([`CoreError::NotSymmetric`]), a nonzero outside the band ([`CoreError::OutsideBand`]),
+/// `count` = 0 or > n ([`CoreError::OutOfRange`]), M not positive definite
+/// ([`CoreError::NotPositiveDefinite`]), and those of the chosen solver
+/// ([`CoreError::ShiftNotBelowSpectrum`], [`CoreError::NoConvergence`],
+/// [`CoreError::InvalidParameter`]).
+pub fn lowest_eigenpairs(
+    k: MatRef<'_, f64>,
+    m: MatRef<'_, f64>,
+    half_bandwidth: usize,
+    count: usize,
+    options: &EigenOptions,
+) -> Result<GeneralizedEigen, CoreError> {
+    let kb = SymBand::from_dense(k, half_bandwidth, "stiffness matrix K")?;
+    let mb = SymBand::from_dense(m, half_bandwidth, "mass matrix M")?;
+    let n = kb.n();
+    if mb.n() != n {
+        return Err(CoreError::Shape {
+            what: "mass matrix M",
+            expected: format!("({n}, {n}) like K"),
+            got: format!("({}, {})", m.nrows(), m.ncols()),
+        });
+    }
+    if count == 0 || count > n {
+        return Err(CoreError::OutOfRange {
+            what: "number of eigenpairs",
+            value: count,
+            rule: format!("must be between 1 and the order {n} of the pencil"),
+        });
+    }
+    let method = match options.method {
+        Method::Auto => auto_method(n, count),
+        other => other,
+    };
+    match method {
+        Method::ShiftInvert => {
+            let r = shift_invert_lowest(&kb, &mb, count, &options.shift_invert)?;
+            Ok(GeneralizedEigen {
+                values: r.values,
+                vectors: r.vectors,
+            })
+        }
+        _ => lowest_dense_shift_invert(&kb, &mb, count, options.shift_invert.sigma),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eigen::banded::tests::fe_pencil;
+    use faer::Mat;
+
+    #[test]
+    fn auto_rule() {
+        assert_eq!(auto_method(AUTO_DENSE_MAX_DOF, 10), Method::Dense);
+        assert_eq!(auto_method(1000, 10), Method::ShiftInvert);
+        assert_eq!(auto_method(1000, 201), Method::Dense);
+    }
+
+    #[test]
+    fn methods_agree_and_validate_alike() {
+        // Dense and shift-invert through the entry point: lowest 12 of a 366-dof FE-like
+        // pencil agree to 1e-8 relative (the project's requirement), eigenvectors up to sign
+        // to 1e-6 (the eigenvalues are separated by >= 1e-3 relative, so the vectors are
+        // determined to ~ round-off / gap).
+        let (kb, mb) = fe_pencil(60, 71);
+        let (k, m) = (kb.to_dense(), mb.to_dense());
+        let run = |method| {
+            let o = EigenOptions {
+                method,
+                ..Default::default()
+            };
+            lowest_eigenpairs(k.as_ref(), m.as_ref(), 11, 12, &o).unwrap()
+        };
+        let (d, s, a) = (
+            run(Method::Dense),
+            run(Method::ShiftInvert),
+            run(Method::Auto),
+        );
+        assert_eq!(a.values.len(), 12);
+        let mut worst = 0.0_f64;
+        let mut worst_vec = 0.0_f64;
+        for j in 0..12 {
+            worst = worst.max((d.values[j] - s.values[j]).abs() / d.values[j].abs());
+            let dot: f64 = (0..k.nrows())
+                .map(|i| d.vectors[(i, j)] * s.vectors[(i, j)])
+                .sum();
+            let sign = dot.signum();
+            for i in 0..k.nrows() {
+                worst_vec = worst_vec.max((d.vectors[(i, j)] - sign * s.vectors[(i, j)]).abs());
+            }
+        }
+        eprintln!("entry point: dense vs shift-invert values {worst:.2e}, vectors {worst_vec:.2e}");
+        assert!(worst < 1e-8);
+        assert!(worst_vec < 1e-6);
+
+        for method in [Method::Dense, Method::ShiftInvert] {
+            let o = EigenOptions {
+                method,
+                ..Default::default()
+            };
+            let n = k.nrows();
+            for count in [0, n + 1] {
+                assert!(matches!(
+                    lowest_eigenpairs(k.as_ref(), m.as_ref(), 11, count, &o).unwrap_err(),
+                    CoreError::OutOfRange { .. }
+                ));
+            }
+            assert!(matches!(
+                lowest_eigenpairs(k.as_ref(), m.as_ref(), 10, 3, &o).unwrap_err(),
+                CoreError::OutsideBand { .. }
+            ));
+            let small = m.subrows(0, n - 6).subcols(0, n - 6).to_owned();
+            assert!(matches!(
+                lowest_eigenpairs(k.as_ref(), small.as_ref(), 11, 3, &o).unwrap_err(),
+                CoreError::Shape { .. }
+            ));
+            let rect = Mat::<f64>::zeros(n, n - 1);
+            assert!(matches!(
+                lowest_eigenpairs(rect.as_ref(), m.as_ref(), 11, 3, &o).unwrap_err(),
+                CoreError::Shape { .. }
+            ));
+            let mut nan = k.clone();
+            nan[(3, 4)] = f64::NAN;
+            assert!(matches!(
+                lowest_eigenpairs(nan.as_ref(), m.as_ref(), 11, 3, &o).unwrap_err(),
+                CoreError::NotFinite { index, .. } if index == 3 * n + 4
+            ));
+            let mut neg = m.clone();
+            neg[(5, 5)] = -1.0;
+            assert_eq!(
+                lowest_eigenpairs(k.as_ref(), neg.as_ref(), 11, 3, &o).unwrap_err(),
+                CoreError::NotPositiveDefinite {
+                    what: "mass matrix M"
+                }
+            );
+        }
+    }
+}
