@@ -1,24 +1,28 @@
 """Rerun every benchmark and write benches/RESULTS.md with the date and the machine.
 
-Run: ``OPENBLAS_NUM_THREADS=1 python benches/run_all.py``
+Run: ``OPENBLAS_NUM_THREADS=1 python benches/run_all.py`` (add ``--no-calculix`` to skip the
+CalculiX comparison, which takes a minute or two and needs ``ccx``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import datetime
+import io
 import os
 import platform
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).parent))
-
 import numpy as np
 import scipy
 
+import tirefe
+
+sys.path.insert(0, str(Path(__file__).parent))
 import bench_eigen
 import bench_ring
-import tirefe
+import bench_shell
 
 
 def main() -> None:
@@ -42,7 +46,22 @@ def main() -> None:
         "",
         bench_ring.table(bench_ring.run()),
         "",
+        "## Shell model: tirefe against SciPy on the same matrices, and scaling",
+        "",
+        bench_shell.table(),
+        "",
     ]
+    if "--no-calculix" not in sys.argv:
+        import bench_calculix
+
+        buf = io.StringIO()
+        with contextlib.redirect_stdout(buf):
+            bench_calculix.main()
+        head += [
+            "## tirefe against CalculiX at matched accuracy (1 %), crown band, n = 0..8",
+            "",
+            buf.getvalue(),
+        ]
     out = Path(__file__).with_name("RESULTS.md")
     out.write_text("\n".join(head), encoding="utf-8")
     print(out.read_text())

@@ -15,7 +15,7 @@ use pyo3::types::PyDict;
 use crate::eigen::{self, EigenOptions, Method};
 use crate::error::CoreError;
 use crate::shell::{
-    BoundaryCondition, Component, Dof, DofRef, ElementOptions, Family, LinearConstraint,
+    BoundaryCondition, Component, Dof, DofRef, ElementOptions, Family, Harmonic, LinearConstraint,
     MassMoments, Meridian, Mesh, Ply, Segment, SegmentMesh, ShellModel, Wall,
 };
 
@@ -419,6 +419,61 @@ fn shell_modes<'py>(
     Ok((nodes, dicts))
 }
 
+/// Reduced K and M as NumPy arrays and the full dof index of each row.
+type MatricesOut<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Vec<usize>,
+);
+
+/// shell_matrices(segments, walls, mesh, bcs, constraints, n, family, ...)
+///     -> (K, M, free_dofs)
+///
+/// The stiffness and mass matrices of one harmonic after the boundary conditions, axis
+/// regularity, kink ties and constraints (the matrices the eigen-solve sees), dense, SI units,
+/// with the full dof index of each reduced dof (slave dof are folded into their masters).
+#[pyfunction]
+#[pyo3(signature = (segments, walls, mesh, bcs, constraints, n, family, gauss_points=8,
+                    rotary_inertia=false))]
+#[allow(clippy::too_many_arguments)]
+fn shell_matrices<'py>(
+    py: Python<'py>,
+    segments: Vec<(String, Vec<f64>)>,
+    walls: Vec<WallParts>,
+    mesh: Vec<(usize, f64)>,
+    bcs: Vec<(usize, Vec<String>)>,
+    constraints: Vec<ConstraintSpec>,
+    n: u32,
+    family: &str,
+    gauss_points: usize,
+    rotary_inertia: bool,
+) -> PyResult<MatricesOut<'py>> {
+    let family = match family {
+        "cos" => Family::Cosine,
+        "sin" => Family::Sine,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "family = {other:?} must be 'cos' or 'sin'"
+            )))
+        }
+    };
+    let spec = ShellSpec {
+        segments,
+        walls,
+        mesh,
+        bcs,
+        constraints,
+        gauss_points,
+        rotary_inertia,
+    };
+    let (k, m, free) = detached(py, "shell_matrices", move || {
+        let model = spec.build()?;
+        let (k, m, red) = model.reduced_matrices(Harmonic { n, family })?;
+        Ok((k, m, red.free_dofs().to_vec()))
+    })?;
+    Ok((mat_to_numpy(py, &k)?, mat_to_numpy(py, &m)?, free))
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -428,5 +483,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_wall, m)?)?;
     m.add_function(wrap_pyfunction!(shell_modes, m)?)?;
     m.add_function(wrap_pyfunction!(shell_mesh, m)?)?;
+    m.add_function(wrap_pyfunction!(shell_matrices, m)?)?;
     Ok(())
 }

@@ -326,3 +326,33 @@ def test_fine_meshes_of_thin_shells_stay_accurate():
     for solver in ("dense", "shift_invert"):
         res = cyl.modes(n=[4, 5], k=1, solver=solver)
         assert res.frequencies_hz[:, 0] == pytest.approx([675.6, 707.5], rel=5e-4)
+
+
+def test_meshing_by_target_size_and_grading():
+    wall = Wall.isotropic(E=2.0e11, nu=NU, h=0.01, rho=7850.0)
+    segs = [Line((1.0, 0.0), (1.0, 1.0)), Arc((1.0, 1.0), (0.0, 2.0), centre=(0.0, 1.0))]
+    model = ShellModel(segs, wall, element_size=0.1)
+    nodes = model.nodes
+    assert list(np.bincount(nodes["element_zone"])) == [10, 16]  # 1 m and pi/2 m
+    assert nodes["s"][-1] == pytest.approx(1.0 + math.pi / 2, rel=1e-14)
+    assert np.allclose(np.hypot(nodes["r"][10:], nodes["z"][10:] - 1.0), 1.0, atol=1e-14)
+    graded = ShellModel(segs[:1], wall, elements=[(4, 8.0)]).nodes["s"]
+    h = np.diff(graded)
+    assert h[-1] / h[0] == pytest.approx(8.0, rel=1e-12) and graded[-1] == pytest.approx(1.0)
+
+
+def test_matrices_are_symmetric_and_scipy_agrees_with_the_modes():
+    import scipy.linalg
+
+    wall = Wall.isotropic(E=2.0e11, nu=NU, h=0.01, rho=7850.0)
+    arc = ShellModel([Arc((0.22, 0.06), (0.22, -0.06), centre=(0.24, 0.0), ccw=False)], wall,
+                     elements=12, bcs={"start": "fixed", "end": "fixed"})
+    for n in (0, 1, 4):
+        k, m, dofs = arc.matrices(n)
+        assert k.shape == m.shape == (len(dofs), len(dofs))
+        assert np.allclose(k, k.T, rtol=0, atol=1e-12 * np.abs(k).max())
+        assert np.allclose(m, m.T, rtol=0, atol=1e-12 * np.abs(m).max())
+        scipy.linalg.cholesky(m)  # positive definite
+        lam = scipy.linalg.eigh(k, m, eigvals_only=True, subset_by_index=[0, 5])
+        res = arc.modes(n=n, k=6, family="cos")
+        assert np.allclose(res.eigenvalues[0], lam, rtol=1e-8)

@@ -49,3 +49,16 @@ def shell_modes(
     solver: str = "auto",
 ) -> tuple[Nodes, list[dict[str, object]]]:
     """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""
+
+def shell_matrices(
+    segments: list[tuple[str, list[float]]],
+    walls: list[WallParts],
+    mesh: list[tuple[int, float]],
+    bcs: list[tuple[int, list[str]]],
+    constraints: list[tuple[int, str, list[tuple[int, str, float]]]],
+    n: int,
+    family: str,
+    gauss_points: int = 8,
+    rotary_inertia: bool = False,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[int]]:
+    """Reduced stiffness and mass matrices of one harmonic, and the full dof of each row."""

@@ -23,12 +23,11 @@ enclosed cavity, so a positive pressure inflates. Displacements in the local fra
 the normal, ``u`` meridional (along increasing arc length), ``v`` circumferential (increasing
 theta).
 
-Boundary conditions: ``"fixed"`` (or ``"clamped"``) fixes the three translations of the edge
-nodes. CalculiX expands every S8/S8R shell node into three nodes through the thickness and
-applies a translational constraint to all three, so this is a full clamp (the rotation is held
-too): tirefe's ``"fixed"`` (w = u = v = beta = 0). ``"free"`` leaves the edge free. Other
-tirefe conditions (hinged, shear diaphragm) need rotational freedom at a constrained edge and
-are rejected here.
+Boundary conditions: ``"fixed"`` (or ``"clamped"``) fixes all six dof (the three translations
+and the three rotations) of the edge nodes: tirefe's ``"fixed"`` (w = u = v = beta = 0). In
+CalculiX 2.20 fixing the translations alone leaves the edge hinged (checked: 127.8 Hz against
+tirefe's hinged 127.8 Hz and clamped 153.7 Hz at n = 0). ``"free"`` leaves the edge free. Other
+tirefe conditions (hinged, shear diaphragm) are rejected here.
 
 Units: SI throughout (m, Pa, kg/m^3, s); frequencies in Hz. Needs the CalculiX solver ``ccx``
 (Debian/Ubuntu package ``calculix-ccx``; version 2.20 was used to write this) on the ``PATH``,

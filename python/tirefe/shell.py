@@ -327,6 +327,8 @@ class ShellModel:
     walls : one :class:`Wall` per segment (the zones), or one wall for all.
     elements : elements per segment: an int for all, or a list with an int or
         ``(count, grading)`` per segment (grading = last/first element length).
+    element_size : instead of counts, a target element length (m): each segment gets
+        ``ceil(length / element_size)`` uniform elements.
     bcs : boundary conditions: ``{node: spec}`` with node ``"start"``, ``"end"`` or an index,
         spec a name from :data:`BC_NAMES` or dof names (``w, u, v, beta, du, dv``) or a list of
         them. ``"clamped"`` fixes all six dof, ``"fixed"`` w, u, v, beta, ``"hinged"`` w, u, v,
@@ -344,6 +346,7 @@ class ShellModel:
     constraints: Sequence[Constraint] = ()
     gauss_points: int = 8
     rotary_inertia: bool = False
+    element_size: float | None = None
 
     def __post_init__(self) -> None:
         segs = tuple(self.segments)
@@ -384,6 +387,9 @@ class ShellModel:
 
     def _mesh_spec(self) -> list[tuple[int, float]]:
         nseg = len(self.segments)
+        if self.element_size is not None:
+            size = check.positive("element_size", self.element_size)
+            return [(max(1, math.ceil(seg.length() / size - 1e-9)), 1.0) for seg in self.segments]
         items = [self.elements] * nseg if isinstance(self.elements, int) else list(self.elements)
         if len(items) != nseg:
             raise ValueError(f"elements: {len(items)} entries for {nseg} segments")
@@ -414,6 +420,31 @@ class ShellModel:
             names = [spec] if isinstance(spec, str) else list(spec)
             out.append((_node_index(node, self.n_nodes), names))
         return out
+
+    def _core_spec(self) -> tuple[Any, ...]:
+        return (
+            [s._spec() for s in self.segments],
+            [w._spec() for w in self.walls],  # type: ignore[union-attr]
+            self._mesh,  # type: ignore[attr-defined]
+            self._bc_spec(),
+            [(c.slave[0], c.slave[1], [tuple(m) for m in c.masters]) for c in self.constraints],
+        )
+
+    def matrices(self, n: int, family: str = "cos") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Stiffness and mass matrices of harmonic ``n`` as the eigen-solve sees them (after the
+        boundary conditions, axis regularity, kink ties and constraints): ``(K, M, dofs)`` with
+        ``dofs`` the full dof index (``6 * node + dof``) of each row. Dense; SI units (the
+        circumferential integral included: 2 pi for n = 0, pi for n >= 1)."""
+        n = check.harmonic("n", n)
+        check.choice("family", family, ("cos", "sin"))
+        k, m, free = _core.shell_matrices(
+            *self._core_spec(),
+            n,
+            family,
+            gauss_points=self.gauss_points,
+            rotary_inertia=self.rotary_inertia,
+        )
+        return k, m, np.array(free)
 
     def modes(
         self,
@@ -447,11 +478,7 @@ class ShellModel:
             else:
                 rows.append((nn, "cos"))
         nodes, out = _core.shell_modes(
-            [s._spec() for s in self.segments],
-            [w._spec() for w in self.walls],
-            self._mesh,
-            self._bc_spec(),  # type: ignore[attr-defined]
-            [(c.slave[0], c.slave[1], [tuple(m) for m in c.masters]) for c in self.constraints],
+            *self._core_spec(),
             [r[0] for r in rows],
             [r[1] for r in rows],
             k,
