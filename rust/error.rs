@@ -81,6 +81,10 @@ pub enum CoreError {
     },
     /// A constraint refers to a missing node or dof, or contradicts another constraint.
     InvalidConstraint { reason: String },
+    /// A static load on a shell that is free to translate along its axis has a nonzero axial
+    /// resultant (`resultant`, against `scale` = the load magnitude times the area), so no
+    /// static equilibrium exists.
+    UnbalancedLoad { resultant: f64, scale: f64 },
 }
 
 impl fmt::Display for CoreError {
@@ -167,6 +171,12 @@ impl fmt::Display for CoreError {
                 expected,
             } => write!(f, "unknown {what} {name:?}; expected one of {expected}"),
             CoreError::InvalidConstraint { reason } => write!(f, "constraint: {reason}"),
+            CoreError::UnbalancedLoad { resultant, scale } => write!(
+                f,
+                "static load: the shell is free to translate along its axis but the load has an \
+                 axial resultant {resultant:.6e} (relative to {scale:.6e}); add a boundary \
+                 condition or balance the load"
+            ),
         }
     }
 }

@@ -40,7 +40,7 @@ pub fn half_bandwidth(mats: &[&Mat<f64>]) -> usize {
     hb
 }
 
-fn check_walls(meridian: &Meridian, walls: &[Wall]) -> Result<(), CoreError> {
+pub(super) fn check_walls(meridian: &Meridian, walls: &[Wall]) -> Result<(), CoreError> {
     if walls.len() != meridian.n_segments() {
         return Err(CoreError::Shape {
             what: "walls (one per meridian segment)",
@@ -51,7 +51,7 @@ fn check_walls(meridian: &Meridian, walls: &[Wall]) -> Result<(), CoreError> {
     Ok(())
 }
 
-fn element_dofs(nodes: [usize; 2]) -> [usize; ELEMENT_DOF] {
+pub(super) fn element_dofs(nodes: [usize; 2]) -> [usize; ELEMENT_DOF] {
     std::array::from_fn(|i| NODE_DOF * nodes[i / NODE_DOF] + i % NODE_DOF)
 }
 

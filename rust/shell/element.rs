@@ -266,7 +266,7 @@ pub struct ElementMatrices {
 }
 
 /// Stations of an element: length, 1/R1 at its nodes.
-fn element_frame(meridian: &Meridian, el: &MeshElement) -> (f64, [f64; 2]) {
+pub(super) fn element_frame(meridian: &Meridian, el: &MeshElement) -> (f64, [f64; 2]) {
     let len = el.s[1] - el.s[0];
     let ka = meridian.eval_in_segment(el.zone, el.s[0]).inv_r1;
     let kb = meridian.eval_in_segment(el.zone, el.s[1]).inv_r1;
@@ -274,7 +274,7 @@ fn element_frame(meridian: &Meridian, el: &MeshElement) -> (f64, [f64; 2]) {
 }
 
 /// Add c a^T b + c b^T a (or c a^T a when `a` is `b`) into the upper triangle of `m`.
-fn add_outer_sym(m: &mut Matrix12, a: &Row, b: &Row, c: f64) {
+pub(super) fn add_outer_sym(m: &mut Matrix12, a: &Row, b: &Row, c: f64) {
     for (i, row) in m.iter_mut().enumerate() {
         let (ai, bi) = (a.0[i], b.0[i]);
         for ((mij, aj), bj) in row.iter_mut().zip(a.0).zip(b.0).skip(i) {
@@ -283,7 +283,7 @@ fn add_outer_sym(m: &mut Matrix12, a: &Row, b: &Row, c: f64) {
     }
 }
 
-fn mirror(m: &mut Matrix12) {
+pub(super) fn mirror(m: &mut Matrix12) {
     for i in 1..ELEMENT_DOF {
         let (upper, lower) = m.split_at_mut(i);
         for (j, v) in lower[0].iter_mut().take(i).enumerate() {

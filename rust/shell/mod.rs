@@ -8,7 +8,9 @@
 //! - [`element`]: the 12-dof element, strain-displacement rows, K, M, pressure load.
 //! - [`constraints`]: boundary-condition names, linear constraints, elimination.
 //! - [`assembly`]: global K and M (dense) for one harmonic.
-//! - [`model`]: [`ShellModel`] and its [`Modes`] per harmonic.
+//! - [`model`]: [`ShellModel`] and its [`Modes`] per harmonic, also about a prestressed state.
+//! - [`prestress`]: prestress resultants, initial-stress, follower-pressure and centrifugal
+//!   stiffness.
 
 pub mod assembly;
 pub mod constraints;
@@ -17,8 +19,11 @@ pub mod geometry;
 pub mod laminate;
 pub mod mesh;
 pub mod model;
+pub mod prestress;
 pub mod quadrature;
 
+#[cfg(test)]
+mod prestress_validation;
 #[cfg(test)]
 mod validation;
 
@@ -28,3 +33,4 @@ pub use geometry::{Meridian, MeridianPoint, Segment};
 pub use laminate::{MassMoments, Ply, Wall};
 pub use mesh::{Kink, Mesh, SegmentMesh};
 pub use model::{Component, ModeLabel, Modes, ShellModel};
+pub use prestress::{Prestress, PrestressMatrices, PrestressTerms, StressResultants};

@@ -7,11 +7,15 @@ use super::constraints::{BoundaryCondition, ConstraintRow, Dof, LinearConstraint
 use super::element::{
     element_mask, field_rows, ElementOptions, Family, Harmonic, ELEMENT_DOF, NODE_DOF,
 };
-use super::geometry::Meridian;
+use super::geometry::{Meridian, MeridianPoint};
 use super::laminate::Wall;
 use super::mesh::{Mesh, SegmentMesh};
+use super::prestress::{
+    assemble_centrifugal_load, assemble_prestress, check_loads, recover_resultants, Prestress,
+    PrestressMatrices, PrestressTerms, StressResultants,
+};
 use super::quadrature::{GaussLegendre, MAX_POINTS};
-use crate::eigen::{lowest_eigenpairs, EigenOptions};
+use crate::eigen::{lowest_eigenpairs, EigenOptions, SymBand};
 use crate::error::CoreError;
 
 /// Meridian, walls (one per segment: the zones), mesh, boundary conditions, user constraints.
@@ -295,7 +299,20 @@ impl ShellModel {
         let g = self.assemble(h)?;
         let kr = red.reduce_matrix(&g.k);
         let mr = red.reduce_matrix(&g.m);
-        let hb = half_bandwidth(&[&kr, &mr]);
+        self.modes_of_pencil(h, &red, &kr, &mr, k, solver)
+    }
+
+    /// The lowest `k` modes of the reduced pencil (kr, mr) of harmonic `h`.
+    fn modes_of_pencil(
+        &self,
+        h: Harmonic,
+        red: &Reduction,
+        kr: &Mat<f64>,
+        mr: &Mat<f64>,
+        k: usize,
+        solver: &EigenOptions,
+    ) -> Result<Modes, CoreError> {
+        let hb = half_bandwidth(&[kr, mr]);
         let eig = lowest_eigenpairs(kr.as_ref(), mr.as_ref(), hb, k, solver)?;
         let mut eigenvalues = Vec::with_capacity(k);
         let mut shapes = Vec::with_capacity(k);
@@ -382,5 +399,245 @@ impl ShellModel {
         let red = self.reduction(h)?;
         let g = self.assemble(h)?;
         Ok((red.reduce_matrix(&g.k), red.reduce_matrix(&g.m), red))
+    }
+}
+
+/// Vibration about an axisymmetric prestressed state ([`super::prestress`]).
+impl ShellModel {
+    /// The consistent centrifugal load of the rotation `omega` about the axis (n = 0 cosine),
+    /// all dof.
+    pub fn centrifugal_load(&self, omega: f64) -> Result<Vec<f64>, CoreError> {
+        assemble_centrifugal_load(
+            &self.meridian,
+            &self.mesh,
+            &self.zones,
+            omega,
+            self.options.gauss_points,
+        )
+    }
+
+    /// The nodal vector (all dof, n = 0 cosine) of a unit rigid translation along +z:
+    /// U = sin psi, W = -cos psi, beta = 0, du/ds = cos(psi)/R1 at each node.
+    pub fn axial_translation(&self) -> Vec<f64> {
+        let mut t = vec![0.0; self.n_dof()];
+        for i in 0..self.mesh.n_nodes() {
+            let p = self
+                .meridian
+                .eval_in_segment(self.mesh.node_segment[i], self.mesh.node_s[i]);
+            t[NODE_DOF * i + Dof::W.index()] = -p.cos_psi;
+            t[NODE_DOF * i + Dof::U.index()] = p.sin_psi;
+            t[NODE_DOF * i + Dof::Du.index()] = p.cos_psi * p.inv_r1;
+        }
+        t
+    }
+
+    /// Linear static solve of the axisymmetric problem (n = 0, cosine family): K d = f with f
+    /// the consistent load of a uniform pressure `pressure` along the normal (positive along
+    /// (sin psi, -cos psi): outward on a meridian traversed counter-clockwise) plus the
+    /// centrifugal load of a rotation `omega` about the axis (I0 Omega^2 r, radial). Returns the
+    /// displacement over all dof (zero on the dof the harmonic lacks).
+    ///
+    /// A shell free to translate along its axis (no boundary condition or constraint stops the
+    /// rigid translation, e.g. a closed sphere or an open free cylinder): the load must then
+    /// be self-equilibrated axially (a closed shell under uniform pressure is, and so is an
+    /// open one whose two ends have the same radius; the exact resultant
+    /// -pi p (r_end^2 - r_start^2) is checked to 1e-9 of p times the area, else
+    /// [`CoreError::UnbalancedLoad`]) and the translation is removed by the condition
+    /// t^T M d = 0 (no mass-weighted mean axial displacement; t the unit axial translation,
+    /// [`ShellModel::axial_translation`]), added as the rank-one term c m m^T, m = M t, to the
+    /// stiffness (c = max K_ii / max m_i^2). This is the Lagrange-multiplier solution of
+    /// K d + mu m = f, m^T d = 0 up to a relative 1/(c m^T K^-1 m), which is tiny because the
+    /// translation is (nearly, on curved elements exactly only in the limit) a null vector
+    /// of K; the multiplier mu m balances the interpolation-size axial residual of the
+    /// discrete load by a mass-proportional (d'Alembert-like) force instead of a point
+    /// reaction at a pinned dof. The matrix becomes dense (a dense Cholesky of the reduced
+    /// n = 0 system).
+    ///
+    /// Errors: non-finite `pressure` or `omega` ([`CoreError::InvalidParameter`]); an unbalanced
+    /// load on an axially free shell; a static stiffness that is still singular (another
+    /// mechanism; [`CoreError::NotPositiveDefinite`]).
+    pub fn static_solve(&self, pressure: f64, omega: f64) -> Result<Vec<f64>, CoreError> {
+        check_loads(pressure, omega)?;
+        let h = Harmonic {
+            n: 0,
+            family: Family::Cosine,
+        };
+        let mut f = self.pressure_load(pressure)?;
+        if omega != 0.0 {
+            for (a, b) in f.iter_mut().zip(self.centrifugal_load(omega)?) {
+                *a += b;
+            }
+        }
+        let red = self.reduction(h)?;
+        // Is the rigid axial translation admissible (not stopped by the constraints)?
+        let t = self.axial_translation();
+        let y: Vec<f64> = red.free_dofs().iter().map(|&i| t[i]).collect();
+        let tt = red.expand(&y);
+        let tmax = t.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        let free_axially = tt.iter().zip(&t).all(|(a, b)| (a - b).abs() <= 1e-9 * tmax);
+        let g = self.assemble(h)?;
+        let mut kr = red.reduce_matrix(&g.k);
+        if free_axially {
+            // Exact axial resultant of the loads on the exact surface: the pressure gives
+            // 2 pi p Int n_z r ds = -2 pi p Int r dr = -pi p (r_end^2 - r_start^2); the
+            // centrifugal load is radial. (The discrete f . t differs from it by the
+            // interpolation error of the translation on curved elements, so it is not used.)
+            let last = self.mesh.n_nodes() - 1;
+            let (ra, rb) = (self.mesh.node_r[0], self.mesh.node_r[last]);
+            let resultant = -std::f64::consts::PI * pressure * (rb * rb - ra * ra);
+            let area: f64 = (0..last)
+                .map(|i| {
+                    let ds = self.mesh.node_s[i + 1] - self.mesh.node_s[i];
+                    std::f64::consts::PI * (self.mesh.node_r[i] + self.mesh.node_r[i + 1]) * ds
+                })
+                .sum();
+            let scale = pressure.abs() * area;
+            if resultant.abs() > 1e-9 * scale {
+                return Err(CoreError::UnbalancedLoad { resultant, scale });
+            }
+            // t^T M d = 0 through the rank-one term c m m^T, m = T^T M t (module docs of
+            // `static_solve`).
+            let mt = &g.m * Mat::from_fn(t.len(), 1, |i, _| t[i]);
+            let mfull: Vec<f64> = (0..t.len()).map(|i| mt[(i, 0)]).collect();
+            let m = red.reduce_vector(&mfull);
+            let kmax = (0..kr.nrows()).fold(0.0_f64, |a, i| a.max(kr[(i, i)].abs()));
+            let mmax = m.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            if mmax > 0.0 {
+                let c = kmax / (mmax * mmax);
+                for j in 0..kr.ncols() {
+                    for i in 0..kr.nrows() {
+                        kr[(i, j)] += c * m[i] * m[j];
+                    }
+                }
+            }
+        }
+        let hb = half_bandwidth(&[&kr]);
+        let what = "static stiffness of the n = 0 problem (a mechanism is left)";
+        let chol = SymBand::from_dense(kr.as_ref(), hb, what)?
+            .try_cholesky()
+            .map_err(|_| CoreError::NotPositiveDefinite { what })?;
+        let mut y = red.reduce_vector(&f);
+        chol.solve_in_place(&mut y);
+        let d = red.expand(&y);
+        Ok(d)
+    }
+
+    /// The prestressed state of the LINEAR static solve ([`ShellModel::static_solve`]) under
+    /// `pressure` and `omega`: N = A e + B k, M = B e + D k at every Gauss point.
+    pub fn prestress(&self, pressure: f64, omega: f64) -> Result<Prestress, CoreError> {
+        let d = self.static_solve(pressure, omega)?;
+        self.prestress_from_displacement(d, pressure, omega)
+    }
+
+    /// The prestress recovered from a given n = 0 cosine displacement (all dof) that
+    /// equilibrates `pressure` and `omega`.
+    pub fn prestress_from_displacement(
+        &self,
+        displacement: Vec<f64>,
+        pressure: f64,
+        omega: f64,
+    ) -> Result<Prestress, CoreError> {
+        check_loads(pressure, omega)?;
+        let resultants = recover_resultants(
+            &self.meridian,
+            &self.mesh,
+            &self.zones,
+            &displacement,
+            self.options.gauss_points,
+        )?;
+        Ok(Prestress {
+            pressure,
+            omega,
+            gauss_points: self.options.gauss_points,
+            resultants,
+            displacement,
+        })
+    }
+
+    /// Resultants given by a function of (element, Gauss point): see [`Prestress::from_fn`].
+    pub fn prestress_from_fn(
+        &self,
+        pressure: f64,
+        omega: f64,
+        f: impl FnMut(usize, &MeridianPoint) -> StressResultants,
+    ) -> Result<Prestress, CoreError> {
+        Prestress::from_fn(
+            &self.meridian,
+            &self.mesh,
+            self.options.gauss_points,
+            pressure,
+            omega,
+            f,
+        )
+    }
+
+    /// K_sigma, K_p and K_Omega of harmonic `h` about `prestress` (all dof).
+    pub fn prestress_matrices(
+        &self,
+        h: Harmonic,
+        prestress: &Prestress,
+        terms: PrestressTerms,
+    ) -> Result<PrestressMatrices, CoreError> {
+        assemble_prestress(
+            &self.meridian,
+            &self.mesh,
+            &self.zones,
+            h,
+            prestress,
+            terms,
+            self.options.gauss_points,
+        )
+    }
+
+    /// The lowest `k` modes of harmonic `n` in `family` about `prestress`, with stiffness
+    /// K + K_sigma + K_p + K_Omega ([`super::prestress`]).
+    ///
+    /// Frequencies with `prestress.omega` != 0 are rotating-frame frequencies without the
+    /// Coriolis (gyroscopic) coupling. The reduced stiffness is symmetrised: K_p's antisymmetric
+    /// part, the edge term (1/2) p f_n r (U dW - W dU) at an open edge free in both u and w, is
+    /// dropped (it is zero for closed shells and edges with u or w fixed).
+    pub fn modes_prestressed(
+        &self,
+        n: u32,
+        family: Family,
+        k: usize,
+        prestress: &Prestress,
+        solver: &EigenOptions,
+    ) -> Result<Modes, CoreError> {
+        self.modes_prestressed_with(n, family, k, prestress, PrestressTerms::default(), solver)
+    }
+
+    /// [`ShellModel::modes_prestressed`] with a choice of terms (e.g. K_sigma without K_p, to
+    /// see pitfall 5 of `validation-cases.md`).
+    pub fn modes_prestressed_with(
+        &self,
+        n: u32,
+        family: Family,
+        k: usize,
+        prestress: &Prestress,
+        terms: PrestressTerms,
+        solver: &EigenOptions,
+    ) -> Result<Modes, CoreError> {
+        let h = Harmonic { n, family };
+        let red = self.reduction(h)?;
+        if k == 0 || k > red.n_reduced() {
+            return Err(CoreError::OutOfRange {
+                what: "number of modes",
+                value: k,
+                rule: format!(
+                    "must be between 1 and the {} dof of the constrained problem",
+                    red.n_reduced()
+                ),
+            });
+        }
+        let g = self.assemble(h)?;
+        let ps = self.prestress_matrices(h, prestress, terms)?;
+        let kt = &g.k + &ps.sum();
+        let kr = red.reduce_matrix(&kt);
+        let kr = Mat::from_fn(kr.nrows(), kr.ncols(), |i, j| {
+            0.5 * (kr[(i, j)] + kr[(j, i)])
+        });
+        let mr = red.reduce_matrix(&g.m);
+        self.modes_of_pencil(h, &red, &kr, &mr, k, solver)
     }
 }
