@@ -305,7 +305,8 @@ struct HarmonicModes {
 /// torsional family). SI units.
 #[pyfunction]
 #[pyo3(signature = (segments, walls, mesh, bcs, constraints, harmonics, families, k,
-                    gauss_points=8, rotary_inertia=false, keep_shapes=true, solver="auto"))]
+                    gauss_points=8, rotary_inertia=false, keep_shapes=true, solver="auto",
+                    pressure=0.0, omega=0.0))]
 #[allow(clippy::too_many_arguments)]
 fn shell_modes<'py>(
     py: Python<'py>,
@@ -321,6 +322,8 @@ fn shell_modes<'py>(
     rotary_inertia: bool,
     keep_shapes: bool,
     solver: &str,
+    pressure: f64,
+    omega: f64,
 ) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
     let method = match solver {
         "auto" => Method::Auto,
@@ -362,11 +365,20 @@ fn shell_modes<'py>(
         gauss_points,
         rotary_inertia,
     };
-    let (model, results) = detached(py, "shell_modes", move || {
+    let (model, prestress, results) = detached(py, "shell_modes", move || {
         let model = spec.build()?;
+        // The prestressed state is solved once and reused for every harmonic.
+        let prestress = if pressure != 0.0 || omega != 0.0 || !pressure.is_finite() {
+            Some(model.prestress(pressure, omega)?)
+        } else {
+            None
+        };
         let mut out = Vec::with_capacity(harmonics.len());
         for (&n, &family) in harmonics.iter().zip(&fams) {
-            let m = model.modes_with(n, family, k, &eigen_options)?;
+            let m = match &prestress {
+                Some(p) => model.modes_prestressed(n, family, k, p, &eigen_options)?,
+                None => model.modes_with(n, family, k, &eigen_options)?,
+            };
             out.push(HarmonicModes {
                 n,
                 family: if family == Family::Cosine {
@@ -393,9 +405,20 @@ fn shell_modes<'py>(
                 half_bandwidth: m.half_bandwidth,
             });
         }
-        Ok((model, out))
+        Ok((model, prestress, out))
     })?;
     let nodes = nodes_dict(py, &model.meridian, &model.mesh)?;
+    if let Some(p) = prestress {
+        nodes.set_item(
+            "static_displacement",
+            PyArray1::from_vec(py, p.displacement),
+        )?;
+        let ns: Vec<f64> = p.resultants.iter().map(|r| r.n_s).collect();
+        let nt: Vec<f64> = p.resultants.iter().map(|r| r.n_th).collect();
+        nodes.set_item("gauss_points", p.gauss_points)?;
+        nodes.set_item("n_s", PyArray1::from_vec(py, ns))?;
+        nodes.set_item("n_theta", PyArray1::from_vec(py, nt))?;
+    }
     let mut dicts = Vec::with_capacity(results.len());
     for r in results {
         let d = PyDict::new(py);

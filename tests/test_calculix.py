@@ -274,3 +274,26 @@ def test_crown_band_against_tirefe(ccx_available, tmp_path):
     ]
     assert np.all(res.energy_fraction[used] > 0.95)
     assert np.all(res.multiplicity[used][1:] == 2)
+
+
+@pytest.mark.slow
+def test_pressurised_crown_band_against_tirefe(ccx_available):
+    """With an internal pressure of 5 bar: tirefe (linear prestress: K_sigma + K_p about the
+    linear static state) vs CalculiX (NLGEOM static step, then the perturbation frequency
+    step). The pressure raises the frequencies by 4-8 %; the two agree within 1 % (measured
+    0.26-0.40 %, the size of CalculiX's own mesh error at this mesh; at 20 bar, where the
+    geometric nonlinearity of the static state starts to matter, 0.6-0.8 %)."""
+    p = 5.0e5
+    model = crown_band(ccw=True, elements=30)
+    ns = range(9)
+
+    def lowest(res):
+        return np.array(
+            [min(res.frequencies_hz[i, 0] for i in np.flatnonzero(res.harmonics == n)) for n in ns]
+        )
+
+    unloaded, loaded = lowest(model.modes(n=ns, k=4)), lowest(model.modes(n=ns, k=4, pressure=p))
+    assert np.all(loaded > unloaded * 1.03)
+    res = cx.calculix_modes(model, n_circumferential=64, k=50, n_meridian=16, pressure=p, threads=2)
+    ccx_low = res.lowest_per_n(ns)
+    assert np.allclose(ccx_low, loaded, rtol=0.01), (ccx_low / loaded - 1) * 100

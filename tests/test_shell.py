@@ -345,8 +345,12 @@ def test_matrices_are_symmetric_and_scipy_agrees_with_the_modes():
     import scipy.linalg
 
     wall = Wall.isotropic(E=2.0e11, nu=NU, h=0.01, rho=7850.0)
-    arc = ShellModel([Arc((0.22, 0.06), (0.22, -0.06), centre=(0.24, 0.0), ccw=False)], wall,
-                     elements=12, bcs={"start": "fixed", "end": "fixed"})
+    arc = ShellModel(
+        [Arc((0.22, 0.06), (0.22, -0.06), centre=(0.24, 0.0), ccw=False)],
+        wall,
+        elements=12,
+        bcs={"start": "fixed", "end": "fixed"},
+    )
     for n in (0, 1, 4):
         k, m, dofs = arc.matrices(n)
         assert k.shape == m.shape == (len(dofs), len(dofs))
@@ -356,3 +360,37 @@ def test_matrices_are_symmetric_and_scipy_agrees_with_the_modes():
         lam = scipy.linalg.eigh(k, m, eigvals_only=True, subset_by_index=[0, 5])
         res = arc.modes(n=n, k=6, family="cos")
         assert np.allclose(res.eigenvalues[0], lam, rtol=1e-8)
+
+
+def test_pressurised_free_sphere_keeps_rigid_modes_and_stiffens():
+    # Free complete sphere under internal pressure (pR/(Eh) = 1e-3): the follower-pressure load
+    # stiffness with the initial-stress stiffness keeps the rigid-body modes at 0 Hz (issue 4,
+    # 1e-6 of the first elastic frequency), while the elastic modes rise.
+    E, rho, h = 2.0e11, 7800.0, 0.01
+    wall = Wall.isotropic(E=E, nu=NU, h=h, rho=rho)
+    sphere = ShellModel([Arc((0.0, -1.0), (0.0, 1.0), centre=(0.0, 0.0))], wall, elements=80)
+    p = 1e-3 * E * h
+    free, loaded = sphere.modes(n=[0, 1], k=4), sphere.modes(n=[0, 1], k=4, pressure=p)
+    f = loaded.frequencies_hz
+    n0, tors, n1 = loaded.row(0, "cos"), loaded.row(0, "sin"), loaded.row(1, "cos")
+    assert f[n0, 0] < 1e-6 * f[n0, 1] and f[tors, 0] < 1e-6 * f[tors, 1]
+    assert np.all(f[n1, :2] < 1e-6 * f[n1, 2])
+    assert f[n0, 1] > free.frequencies_hz[n0, 1]
+    # The static state: the membrane solution N = p R / 2, w = p R^2 (1 - nu) / (2 E h).
+    assert np.allclose(loaded.n_s, p / 2, rtol=1e-6) and np.allclose(
+        loaded.n_theta, p / 2, rtol=1e-6
+    )
+    w = loaded.static_displacement[:, 0]
+    assert np.allclose(w[10:-10], p * (1 - NU) / (2 * E * h), rtol=1e-6)
+
+
+def test_bad_loads_are_rejected():
+    wall = Wall.isotropic(E=2.0e11, nu=NU, h=0.01, rho=7800.0)
+    cyl = ShellModel([Line((1.0, 0.0), (1.0, 1.0))], wall, elements=4, bcs={"start": "fixed"})
+    with pytest.raises(ValueError, match="pressure = nan must be finite"):
+        cyl.modes(n=1, pressure=float("nan"))
+    with pytest.raises(ValueError, match="omega = inf must be finite"):
+        cyl.modes(n=1, omega=float("inf"))
+    cap = ShellModel([Arc((0.0, -1.0), (1.0, 0.0), centre=(0.0, 0.0))], wall, elements=8)
+    with pytest.raises(ValueError, match=r"[Uu]nbalanced|resultant"):
+        cap.modes(n=0, pressure=1e5)

@@ -47,6 +47,8 @@ def shell_modes(
     rotary_inertia: bool = False,
     keep_shapes: bool = True,
     solver: str = "auto",
+    pressure: float = 0.0,
+    omega: float = 0.0,
 ) -> tuple[Nodes, list[dict[str, object]]]:
     """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""
 

@@ -242,6 +242,10 @@ class ShellModes:
     shapes : shape (rows, k, nodes, 6) (dof w, u, v, beta, du, dv at each node), M-orthonormal;
         ``None`` when not kept.
     node_s, node_r, node_z, node_psi : the nodes along the meridian.
+    pressure, omega : the load case (Pa along the normal, rad/s about the axis).
+    static_displacement : for a prestressed solve, the n = 0 static displacement, shape
+        (nodes, 6); ``None`` without load.
+    n_s, n_theta : the prestress resultants N_s0, N_th0 (N/m), shape (elements, Gauss points).
     """
 
     harmonics: np.ndarray
@@ -258,6 +262,11 @@ class ShellModes:
     node_z: np.ndarray
     node_psi: np.ndarray
     element_zone: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    pressure: float = 0.0
+    omega: float = 0.0
+    static_displacement: np.ndarray | None = None
+    n_s: np.ndarray | None = None
+    n_theta: np.ndarray | None = None
 
     def row(self, n: int, family: str = "cos") -> int:
         """The row index of harmonic ``n`` in ``family``."""
@@ -454,6 +463,8 @@ class ShellModel:
         family: str = "auto",
         keep_shapes: bool = True,
         solver: str = "auto",
+        pressure: float = 0.0,
+        omega: float = 0.0,
     ) -> ShellModes:
         """The lowest ``k`` modes of every harmonic in ``n``.
 
@@ -463,6 +474,14 @@ class ShellModel:
         ``"dense"`` (a dense shift-invert reduction, all pairs, O(dof^3)), ``"shift_invert"``
         (banded Cholesky of K - sigma M and block Lanczos, O(dof b^2)) or ``"auto"`` (dense up
         to 250 dof); both are exact to round-off and agree to 1e-8.
+
+        ``pressure`` (Pa, positive along the normal: it inflates a meridian traversed
+        counter-clockwise) and ``omega`` (rad/s about the axis) give a prestressed solve: the
+        n = 0 static state under the follower pressure and the centrifugal load is solved once
+        (linear in this version: the geometrically nonlinear equilibrium comes later), and every
+        harmonic vibrates about it with the initial-stress stiffness of its resultants, the
+        load stiffness of the follower pressure and the centrifugal softening. With ``omega``
+        the frequencies are those seen in the rotating frame, without the Coriolis coupling.
         """
         ns = check.harmonics("n", n)
         if isinstance(k, bool) or not isinstance(k, int) or k < 1:
@@ -486,6 +505,8 @@ class ShellModel:
             rotary_inertia=self.rotary_inertia,
             keep_shapes=keep_shapes,
             solver=solver,
+            pressure=check.finite("pressure", pressure),
+            omega=check.finite("omega", omega),
         )
         nn = len(nodes["s"])
         shapes = np.stack([d["shapes"].reshape(k, nn, 6) for d in out]) if keep_shapes else None
@@ -504,4 +525,15 @@ class ShellModel:
             node_z=nodes["z"],
             node_psi=nodes["psi"],
             element_zone=np.array(nodes["element_zone"]),
+            pressure=float(pressure),
+            omega=float(omega),
+            static_displacement=(
+                nodes["static_displacement"].reshape(nn, 6)
+                if "static_displacement" in nodes
+                else None
+            ),
+            n_s=(nodes["n_s"].reshape(-1, nodes["gauss_points"]) if "n_s" in nodes else None),
+            n_theta=(
+                nodes["n_theta"].reshape(-1, nodes["gauss_points"]) if "n_theta" in nodes else None
+            ),
         )
