@@ -167,6 +167,17 @@ fn segment(i: usize, kind: &str, v: &[f64]) -> Result<Segment, CoreError> {
     }
 }
 
+/// A harmonic family by its Python name.
+fn parse_family(name: &str) -> PyResult<Family> {
+    match name {
+        "cos" => Ok(Family::Cosine),
+        "sin" => Ok(Family::Sine),
+        other => Err(PyValueError::new_err(format!(
+            "family = {other:?} must be 'cos' or 'sin'"
+        ))),
+    }
+}
+
 type ConstraintSpec = (usize, String, Vec<(usize, String, f64)>);
 
 struct ShellSpec {
@@ -348,13 +359,7 @@ fn shell_modes<'py>(
     }
     let fams = families
         .iter()
-        .map(|f| match f.as_str() {
-            "cos" => Ok(Family::Cosine),
-            "sin" => Ok(Family::Sine),
-            other => Err(PyValueError::new_err(format!(
-                "family = {other:?} must be 'cos' or 'sin'"
-            ))),
-        })
+        .map(|f| parse_family(f))
         .collect::<PyResult<Vec<_>>>()?;
     let spec = ShellSpec {
         segments,
@@ -471,15 +476,7 @@ fn shell_matrices<'py>(
     gauss_points: usize,
     rotary_inertia: bool,
 ) -> PyResult<MatricesOut<'py>> {
-    let family = match family {
-        "cos" => Family::Cosine,
-        "sin" => Family::Sine,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "family = {other:?} must be 'cos' or 'sin'"
-            )))
-        }
-    };
+    let family = parse_family(family)?;
     let spec = ShellSpec {
         segments,
         walls,

@@ -267,6 +267,22 @@ impl ShellModel {
         Reduction::new(self.n_dof(), &fixed, &cons)
     }
 
+    /// The reduction of harmonic `h`, checking that `k` modes exist in it.
+    fn reduction_for_modes(&self, h: Harmonic, k: usize) -> Result<Reduction, CoreError> {
+        let red = self.reduction(h)?;
+        if k == 0 || k > red.n_reduced() {
+            return Err(CoreError::OutOfRange {
+                what: "number of modes",
+                value: k,
+                rule: format!(
+                    "must be between 1 and the {} dof of the constrained problem",
+                    red.n_reduced()
+                ),
+            });
+        }
+        Ok(red)
+    }
+
     /// The lowest `k` modes of harmonic `n` in `family`.
     ///
     /// Errors: `k` = 0 or more than the reduced dof ([`CoreError::OutOfRange`]), and those of
@@ -285,17 +301,7 @@ impl ShellModel {
         solver: &EigenOptions,
     ) -> Result<Modes, CoreError> {
         let h = Harmonic { n, family };
-        let red = self.reduction(h)?;
-        if k == 0 || k > red.n_reduced() {
-            return Err(CoreError::OutOfRange {
-                what: "number of modes",
-                value: k,
-                rule: format!(
-                    "must be between 1 and the {} dof of the constrained problem",
-                    red.n_reduced()
-                ),
-            });
-        }
+        let red = self.reduction_for_modes(h, k)?;
         let g = self.assemble(h)?;
         let kr = red.reduce_matrix(&g.k);
         let mr = red.reduce_matrix(&g.m);
@@ -619,17 +625,7 @@ impl ShellModel {
         solver: &EigenOptions,
     ) -> Result<Modes, CoreError> {
         let h = Harmonic { n, family };
-        let red = self.reduction(h)?;
-        if k == 0 || k > red.n_reduced() {
-            return Err(CoreError::OutOfRange {
-                what: "number of modes",
-                value: k,
-                rule: format!(
-                    "must be between 1 and the {} dof of the constrained problem",
-                    red.n_reduced()
-                ),
-            });
-        }
+        let red = self.reduction_for_modes(h, k)?;
         let g = self.assemble(h)?;
         let ps = self.prestress_matrices(h, prestress, terms)?;
         let kt = &g.k + &ps.sum();
