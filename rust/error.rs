@@ -85,6 +85,15 @@ pub enum CoreError {
     /// resultant (`resultant`, against `scale` = the load magnitude times the area), so no
     /// static equilibrium exists.
     UnbalancedLoad { resultant: f64, scale: f64 },
+    /// A nonlinear static solve did not converge (`reason`: iteration limit, growing residual,
+    /// a non-positive tangent pivot, a non-finite value) after reaching the load factor
+    /// `load_factor` (of the last converged increment) with the residual norm `residual` at
+    /// the last iterate.
+    NotConverged {
+        reason: String,
+        load_factor: f64,
+        residual: f64,
+    },
 }
 
 impl fmt::Display for CoreError {
@@ -176,6 +185,15 @@ impl fmt::Display for CoreError {
                 "static load: the shell is free to translate along its axis but the load has an \
                  axial resultant {resultant:.6e} (relative to {scale:.6e}); add a boundary \
                  condition or balance the load"
+            ),
+            CoreError::NotConverged {
+                reason,
+                load_factor,
+                residual,
+            } => write!(
+                f,
+                "nonlinear static solve did not converge: {reason}; last converged load factor \
+                 {load_factor:.6}, last residual norm {residual:.6e}"
             ),
         }
     }

@@ -394,3 +394,33 @@ def test_bad_loads_are_rejected():
     cap = ShellModel([Arc((0.0, -1.0), (1.0, 0.0), centre=(0.0, 0.0))], wall, elements=8)
     with pytest.raises(ValueError, match=r"[Uu]nbalanced|resultant"):
         cap.modes(n=0, pressure=1e5)
+
+
+def test_thick_clamped_cylinder_differs_from_adina_as_shear_deformation_says():
+    # B2, h = 10 mm (R/h = 10). tirefe is Kirchhoff-Love (no transverse shear); ADINA's shell
+    # elements are shear-deformable, hence softer, the more so the shorter the wavelength of a
+    # mode: tirefe lies 0-2.5 % above ADINA (never below), and on the independent Sanders FE
+    # values [DER] to 5e-4. The 11th entry of each list is the n = 0 torsion mode.
+    wall = Wall.isotropic(E=200e9, nu=NU, h=0.01, rho=7800.0)
+    cyl = ShellModel(
+        [Line((0.1, 0.0), (0.1, 0.4))], wall, elements=40, bcs={"start": "fixed", "end": "fixed"}
+    )
+    res = cyl.modes(n=range(0, 5), k=4)
+    f = np.sort(res.frequencies_hz.ravel())[:11]
+    sanders_fe = [
+        1704.0,
+        2205.1,
+        2625.4,
+        3209.1,
+        3316.6,
+        3752.9,
+        3929.1,
+        4418.0,
+        4634.9,
+        4938.4,
+        5046.4,
+    ]
+    adina = [1701, 2184, 2625, 3174, 3306, 3676, 3926, 4316, 4566, 4936, 5014]
+    assert np.allclose(f, sanders_fe, rtol=5e-4)
+    excess = f / np.array(adina) - 1
+    assert np.all(excess > -5e-4) and np.all(excess < 0.025), excess

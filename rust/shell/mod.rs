@@ -11,6 +11,8 @@
 //! - [`model`]: [`ShellModel`] and its [`Modes`] per harmonic, also about a prestressed state.
 //! - [`prestress`]: prestress resultants, initial-stress, follower-pressure and centrifugal
 //!   stiffness.
+//! - [`nonlinear`]: the geometrically nonlinear n = 0 equilibrium (Newton-Raphson, follower
+//!   pressure, centrifugal load) and its prestress.
 
 pub mod assembly;
 pub mod constraints;
@@ -19,9 +21,12 @@ pub mod geometry;
 pub mod laminate;
 pub mod mesh;
 pub mod model;
+pub mod nonlinear;
 pub mod prestress;
 pub mod quadrature;
 
+#[cfg(test)]
+mod nonlinear_validation;
 #[cfg(test)]
 mod prestress_validation;
 #[cfg(test)]
@@ -33,4 +38,5 @@ pub use geometry::{Meridian, MeridianPoint, Segment};
 pub use laminate::{MassMoments, Ply, Wall};
 pub use mesh::{Kink, Mesh, SegmentMesh};
 pub use model::{Component, ModeLabel, Modes, ShellModel};
+pub use nonlinear::{Equilibrium, IncrementRecord, NewtonOptions, Scheme};
 pub use prestress::{Prestress, PrestressMatrices, PrestressTerms, StressResultants};

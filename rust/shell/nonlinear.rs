@@ -1,0 +1,703 @@
+//! Geometrically nonlinear axisymmetric static equilibrium (n = 0, cosine family: u, w, beta,
+//! du/ds; v = 0) under follower pressure and centrifugal load, on Sanders' moderate-rotation
+//! theory (`docs/shell-theory.md`, "Moderate-rotation nonlinear terms", "Follower pressure").
+//!
+//! Strain measure. For the axisymmetric state phi_th = phi = 0, so
+//! eps_s = e_s + (1/2) phi_s^2, eps_th = e_th, g_sth = 0 (v = 0), and the curvatures are the
+//! linear k_s, k_th. The strain energy is U = (1/2) 2 pi Int (eps^T A eps + 2 eps^T B k +
+//! k^T D k) r ds on the reference meridian.
+//!
+//! Internal force f_int = dU/dd = 2 pi Int (B_t^T [N; M]) r ds with the tangent strain rows
+//! B_t = B_0 + B_L(d): B_0 the linear rows of [`super::element::strains`], B_L(d) = phi_s(d)
+//! phi_s' on the eps_s row (phi_s' the rotation row). Tangent stiffness
+//! K_T = 2 pi Int (B_t^T C B_t + N_s phi_s'^T phi_s') r ds, which splits into the paper's parts:
+//! linear B_0^T C B_0; first-order (linear in d) B_0^T C B_L + B_L^T C B_0 and the
+//! initial-stress term with the linear part of N_s; second-order (quadratic in d) B_L^T C B_L and
+//! the initial-stress term with the nonlinear part (1/2) A11 phi_s^2 of N_s.
+//!
+//! Follower pressure, exactly on the deformed axisymmetric surface x = X + u t + w n: with
+//! t_,s = -n/R1, n_,s = t/R1, x_,s = (1 + e_s) t - phi_s n and x_,th = r_def e_th,
+//! r_def = r + u cos psi + w sin psi = r (1 + e_th) (exact for n = 0). With n x e_th = t and
+//! t x e_th = -n, x_,s x x_,th = -r_def ((1 + e_s) n + phi_s t), so the work of p (positive
+//! along +n, the convention of [`super::prestress`]) is
+//!
+//!     delta^T f_p = 2 pi p Int r (1 + e_th) [(1 + e_s) delta W + phi_s delta U] ds,
+//!
+//! exact in d (e_s, e_th, phi_s the LINEAR strain and rotation of d: no approximation), and its
+//! derivative K_pd = d f_p / dd; -K_pd at d = 0 is the linearised load stiffness
+//! [`super::prestress::element_load_stiffness`] of n = 0.
+//!
+//! Centrifugal load: body force I0 Omega^2 (r + d_r) e_r on the reference mass,
+//! delta^T f_Omega = 2 pi Int I0 Omega^2 (r + d_r) delta D_r r ds with D_r = cos psi U +
+//! sin psi W, and d f_Omega / dd = 2 pi Int I0 Omega^2 D_r^T D_r r ds (minus the n = 0 radial
+//! part of [`super::prestress::element_centrifugal_softening`]).
+//!
+//! Load factor lambda scales p and Omega^2: R(d, lambda) = f_int(d) - lambda (f_p(d) + f_Omega(d)).
+
+use super::assembly::{check_walls, element_dofs};
+use super::element::{
+    add_outer_sym, element_frame, element_mask, field_rows, mirror, strains, Family, Harmonic,
+    Matrix12, Row, ELEMENT_DOF,
+};
+use super::geometry::Meridian;
+use super::laminate::Wall;
+use super::mesh::{Mesh, MeshElement};
+use super::constraints::Reduction;
+use super::model::ShellModel;
+use super::prestress::{check_loads, Prestress, StressResultants};
+use super::quadrature::GaussLegendre;
+use crate::error::CoreError;
+use faer::Mat;
+
+const N0_COSINE: Harmonic = Harmonic {
+    n: 0,
+    family: Family::Cosine,
+};
+const FAC: f64 = 2.0 * std::f64::consts::PI;
+
+/// Internal force, external load and their derivatives of one element at its dof `q`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ElementNonlinear {
+    /// f_int = dU/dq.
+    pub f_int: [f64; ELEMENT_DOF],
+    /// K_T = d f_int / dq (symmetric).
+    pub k_t: Matrix12,
+    /// f_p + f_Omega (at load factor 1).
+    pub f_ext: [f64; ELEMENT_DOF],
+    /// d (f_p + f_Omega) / dq (row i: the test dof; not symmetric).
+    pub k_ext: Matrix12,
+}
+
+/// The nonlinear strains (eps_s, eps_th, g_sth, k_s, k_th, k_sth) at one point and the
+/// tangent rows d eps / dq, plus the rotation row and the linear rows used by the loads.
+struct PointState {
+    eps: [f64; 6],
+    bt: [Row; 6],
+    phi_row: Row,
+    phi_s: f64,
+}
+
+fn point_state(
+    p: &super::geometry::MeridianPoint,
+    f: &super::element::Fields<Row>,
+    q: &[f64; ELEMENT_DOF],
+) -> (PointState, super::element::Strains<Row>) {
+    let st = strains(p, 0.0, f);
+    let phi_s = st.phi_s.dot(q);
+    let mut bt = [
+        st.membrane[0],
+        st.membrane[1],
+        st.membrane[2],
+        st.bending[0],
+        st.bending[1],
+        st.bending[2],
+    ];
+    let mut eps = [0.0; 6];
+    for (e, b) in eps.iter_mut().zip(&bt) {
+        *e = b.dot(q);
+    }
+    eps[0] += 0.5 * phi_s * phi_s;
+    bt[0] = bt[0] + st.phi_s * phi_s;
+    (
+        PointState {
+            eps,
+            bt,
+            phi_row: st.phi_s,
+            phi_s,
+        },
+        st,
+    )
+}
+
+/// N = A eps + B k, M = B eps + D k at one point.
+fn resultants(c: &[[f64; 6]; 6], eps: &[f64; 6]) -> [f64; 6] {
+    let mut s = [0.0; 6];
+    for (si, ci) in s.iter_mut().zip(c) {
+        *si = ci.iter().zip(eps).map(|(a, b)| a * b).sum();
+    }
+    s
+}
+
+/// m += c a^T b (a the row index).
+fn add_outer(m: &mut Matrix12, a: &Row, b: &Row, c: f64) {
+    for (row, ai) in m.iter_mut().zip(a.0) {
+        if ai == 0.0 {
+            continue;
+        }
+        for (mij, bj) in row.iter_mut().zip(b.0) {
+            *mij += c * ai * bj;
+        }
+    }
+}
+
+/// f_int, K_T, f_p + f_Omega and its derivative for one element at dof `q` (module docs), for
+/// pressure `pressure` and rotation speed `omega` (load factor 1).
+pub fn element_nonlinear(
+    meridian: &Meridian,
+    el: &MeshElement,
+    wall: &Wall,
+    quad: &GaussLegendre,
+    q: &[f64; ELEMENT_DOF],
+    pressure: f64,
+    omega: f64,
+) -> ElementNonlinear {
+    let (len, k1) = element_frame(meridian, el);
+    let mask = element_mask(N0_COSINE);
+    let c = wall.abd();
+    let mut out = ElementNonlinear {
+        f_int: [0.0; ELEMENT_DOF],
+        k_t: [[0.0; ELEMENT_DOF]; ELEMENT_DOF],
+        f_ext: [0.0; ELEMENT_DOF],
+        k_ext: [[0.0; ELEMENT_DOF]; ELEMENT_DOF],
+    };
+    let w2 = omega * omega * wall.mass.i0;
+    for (&xi, &wq) in quad.points().iter().zip(quad.weights()) {
+        let p = meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
+        let f = field_rows(xi, len, k1, &mask);
+        let (ps, st) = point_state(&p, &f, q);
+        let dv = wq * len * p.r * FAC;
+        let s = resultants(&c, &ps.eps);
+        // Internal force.
+        for (b, si) in ps.bt.iter().zip(s) {
+            for (fi, bj) in out.f_int.iter_mut().zip(b.0) {
+                *fi += dv * si * bj;
+            }
+        }
+        // Material tangent B_t^T C B_t.
+        for i in 0..6 {
+            let mut cb = Row::ZERO;
+            for (j, bj) in ps.bt.iter().enumerate() {
+                if c[i][j] != 0.0 {
+                    cb = cb + *bj * c[i][j];
+                }
+            }
+            add_outer_sym(&mut out.k_t, &ps.bt[i], &cb, 0.5 * dv);
+        }
+        // Initial stress N_s phi_s'^T phi_s'.
+        add_outer_sym(&mut out.k_t, &ps.phi_row, &ps.phi_row, 0.5 * dv * s[0]);
+        // Follower pressure on the deformed surface.
+        if pressure != 0.0 {
+            let e_s = st.membrane[0].dot(q);
+            let e_th = st.membrane[1].dot(q);
+            let cp = pressure * dv;
+            let (a_w, a_u) = ((1.0 + e_th) * (1.0 + e_s), (1.0 + e_th) * ps.phi_s);
+            for ((fi, wi), ui) in out.f_ext.iter_mut().zip(f.w[0].0).zip(f.u[0].0) {
+                *fi += cp * (a_w * wi + a_u * ui);
+            }
+            let dw = st.membrane[1] * (1.0 + e_s) + st.membrane[0] * (1.0 + e_th);
+            let du = st.membrane[1] * ps.phi_s + st.phi_s * (1.0 + e_th);
+            add_outer(&mut out.k_ext, &f.w[0], &dw, cp);
+            add_outer(&mut out.k_ext, &f.u[0], &du, cp);
+        }
+        // Centrifugal load on the deformed radius.
+        if w2 != 0.0 {
+            let dr = f.u[0] * p.cos_psi + f.w[0] * p.sin_psi;
+            let rdef = p.r + dr.dot(q);
+            let co = w2 * dv;
+            for (fi, di) in out.f_ext.iter_mut().zip(dr.0) {
+                *fi += co * rdef * di;
+            }
+            add_outer(&mut out.k_ext, &dr, &dr, co);
+        }
+    }
+    mirror(&mut out.k_t);
+    out
+}
+
+/// The nonlinear resultants (from eps, not e) at the Gauss points of one element, into `out`.
+pub fn element_nonlinear_resultants(
+    meridian: &Meridian,
+    el: &MeshElement,
+    wall: &Wall,
+    quad: &GaussLegendre,
+    q: &[f64; ELEMENT_DOF],
+    out: &mut [StressResultants],
+) {
+    let (len, k1) = element_frame(meridian, el);
+    let mask = element_mask(N0_COSINE);
+    let c = wall.abd();
+    for (&xi, o) in quad.points().iter().zip(out.iter_mut()) {
+        let p = meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
+        let (ps, _) = point_state(&p, &field_rows(xi, len, k1, &mask), q);
+        let s = resultants(&c, &ps.eps);
+        *o = StressResultants {
+            n_s: s[0],
+            n_th: s[1],
+            m_s: s[3],
+            m_th: s[4],
+        };
+    }
+}
+
+/// The assembled nonlinear system at a full n = 0 dof vector `d` (all dof).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonlinearSystem {
+    pub f_int: Vec<f64>,
+    /// Dense K_T, row-major n x n.
+    pub k_t: Vec<f64>,
+    /// f_p + f_Omega at load factor 1.
+    pub f_ext: Vec<f64>,
+    /// d f_ext / dd, row-major n x n.
+    pub k_ext: Vec<f64>,
+}
+
+/// Assemble [`NonlinearSystem`] over the mesh.
+pub fn assemble_nonlinear(
+    meridian: &Meridian,
+    mesh: &Mesh,
+    walls: &[Wall],
+    d: &[f64],
+    pressure: f64,
+    omega: f64,
+    gauss_points: usize,
+) -> Result<NonlinearSystem, CoreError> {
+    check_walls(meridian, walls)?;
+    let nd = super::element::NODE_DOF * mesh.n_nodes();
+    if d.len() != nd {
+        return Err(CoreError::Shape {
+            what: "nonlinear static displacement",
+            expected: format!("{nd} dof"),
+            got: format!("{} dof", d.len()),
+        });
+    }
+    let quad = GaussLegendre::new(gauss_points)?;
+    let mut sys = NonlinearSystem {
+        f_int: vec![0.0; nd],
+        k_t: vec![0.0; nd * nd],
+        f_ext: vec![0.0; nd],
+        k_ext: vec![0.0; nd * nd],
+    };
+    for el in &mesh.elements {
+        let dofs = element_dofs(el.nodes);
+        let q: [f64; ELEMENT_DOF] = dofs.map(|g| d[g]);
+        let e = element_nonlinear(meridian, el, &walls[el.zone], &quad, &q, pressure, omega);
+        for (a, &ga) in dofs.iter().enumerate() {
+            sys.f_int[ga] += e.f_int[a];
+            sys.f_ext[ga] += e.f_ext[a];
+            for (b, &gb) in dofs.iter().enumerate() {
+                sys.k_t[ga * nd + gb] += e.k_t[a][b];
+                sys.k_ext[ga * nd + gb] += e.k_ext[a][b];
+            }
+        }
+    }
+    Ok(sys)
+}
+
+/// The nonlinear resultants at every Gauss point from a full n = 0 dof vector `d`.
+pub fn recover_nonlinear_resultants(
+    meridian: &Meridian,
+    mesh: &Mesh,
+    walls: &[Wall],
+    d: &[f64],
+    gauss_points: usize,
+) -> Result<Vec<StressResultants>, CoreError> {
+    check_walls(meridian, walls)?;
+    let quad = GaussLegendre::new(gauss_points)?;
+    let mut out = vec![StressResultants::default(); mesh.elements.len() * gauss_points];
+    for (el, chunk) in mesh.elements.iter().zip(out.chunks_mut(gauss_points)) {
+        let q: [f64; ELEMENT_DOF] = element_dofs(el.nodes).map(|g| d[g]);
+        element_nonlinear_resultants(meridian, el, &walls[el.zone], &quad, &q, chunk);
+    }
+    Ok(out)
+}
+
+/// Solve A x = b in place (A dense row-major n x n, destroyed) by Gaussian elimination without
+/// pivoting; every pivot must be positive (for the symmetric positive-definite tangent of a
+/// stable equilibrium this is Cholesky's condition; K_p's antisymmetric edge part is small).
+/// Returns the index of the first non-positive (or non-finite) pivot on failure.
+pub fn solve_positive_pivots(a: &mut [f64], b: &mut [f64]) -> Result<(), usize> {
+    let n = b.len();
+    let scale = (0..n).fold(0.0_f64, |m, i| m.max(a[i * n + i].abs()));
+    for k in 0..n {
+        let piv = a[k * n + k];
+        if !(piv > 1e-14 * scale) || !piv.is_finite() {
+            return Err(k);
+        }
+        let (top, rest) = a.split_at_mut((k + 1) * n);
+        let rowk = &top[k * n..];
+        for i in (k + 1)..n {
+            let ri = &mut rest[(i - k - 1) * n..(i - k) * n];
+            let l = ri[k] / piv;
+            if l == 0.0 {
+                continue;
+            }
+            for (x, y) in ri[k..].iter_mut().zip(&rowk[k..]) {
+                *x -= l * y;
+            }
+            b[i] -= l * b[k];
+        }
+    }
+    for k in (0..n).rev() {
+        let s: f64 = ((k + 1)..n).map(|j| a[k * n + j] * b[j]).sum();
+        b[k] = (b[k] - s) / a[k * n + k];
+    }
+    Ok(())
+}
+
+/// Which incremental scheme [`ShellModel::nonlinear_static`] uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// Load increments with full Newton-Raphson iterations in each.
+    Newton,
+    /// The self-correcting incremental (Euler) scheme: one tangent solve per increment, no
+    /// iterations; the residual left by the previous increment is carried into the next
+    /// (delta d = -K_T(d_i, lambda_{i+1})^-1 R(d_i, lambda_{i+1})). First order in the increment.
+    SelfCorrecting,
+}
+
+/// Options of the nonlinear static solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonOptions {
+    /// Equal increments of the load factor from 0 to 1 (>= 1).
+    pub increments: usize,
+    /// Newton iterations (tangent solves) allowed per increment.
+    pub max_iterations: usize,
+    /// Convergence: ||R|| <= tol ||lambda f_ext|| and ||delta d|| <= tol ||d|| (reduced dof).
+    pub tol: f64,
+    pub scheme: Scheme,
+}
+
+impl Default for NewtonOptions {
+    fn default() -> Self {
+        Self {
+            increments: 1,
+            max_iterations: 30,
+            tol: 1e-10,
+            scheme: Scheme::Newton,
+        }
+    }
+}
+
+/// One load increment of the iteration history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IncrementRecord {
+    /// The load factor lambda of the increment.
+    pub load_factor: f64,
+    /// Tangent solves made in it.
+    pub iterations: usize,
+    /// ||R|| (reduced) at each iterate, the first at the start of the increment (for the
+    /// self-correcting scheme: before and after its single step).
+    pub residuals: Vec<f64>,
+    /// ||lambda f_ext|| (reduced) at the last iterate, the reference of the tolerance.
+    pub load_norm: f64,
+}
+
+/// A nonlinear axisymmetric equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equilibrium {
+    /// The n = 0 cosine displacement, all dof.
+    pub displacement: Vec<f64>,
+    /// Resultants from the nonlinear strains, for [`ShellModel::modes_prestressed`].
+    pub prestress: Prestress,
+    pub history: Vec<IncrementRecord>,
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The reduced problem: elimination, and the axial-translation penalty of a free shell.
+struct Reduced {
+    red: Reduction,
+    /// c m with m = T^T M t, and m (empty for a shell held axially).
+    cm: Vec<f64>,
+    m: Vec<f64>,
+}
+
+impl ShellModel {
+    fn nonlinear_reduced(&self, pressure: f64) -> Result<Reduced, CoreError> {
+        let red = self.reduction(N0_COSINE)?;
+        let t = self.axial_translation();
+        let y: Vec<f64> = red.free_dofs().iter().map(|&i| t[i]).collect();
+        let tt = red.expand(&y);
+        let tmax = t.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        let free_axially = tt.iter().zip(&t).all(|(a, b)| (a - b).abs() <= 1e-9 * tmax);
+        if !free_axially {
+            return Ok(Reduced {
+                red,
+                cm: Vec::new(),
+                m: Vec::new(),
+            });
+        }
+        // As in `static_solve`: the exact axial resultant of the pressure on the reference
+        // surface, and the rank-one term c m m^T with c = max K_ii / max m_i^2.
+        let last = self.mesh.n_nodes() - 1;
+        let (ra, rb) = (self.mesh.node_r[0], self.mesh.node_r[last]);
+        let resultant = -std::f64::consts::PI * pressure * (rb * rb - ra * ra);
+        let area: f64 = (0..last)
+            .map(|i| {
+                let ds = self.mesh.node_s[i + 1] - self.mesh.node_s[i];
+                std::f64::consts::PI * (self.mesh.node_r[i] + self.mesh.node_r[i + 1]) * ds
+            })
+            .sum();
+        let scale = pressure.abs() * area;
+        if resultant.abs() > 1e-9 * scale {
+            return Err(CoreError::UnbalancedLoad { resultant, scale });
+        }
+        let g = self.assemble(N0_COSINE)?;
+        let kr = red.reduce_matrix(&g.k);
+        let mt = &g.m * Mat::from_fn(t.len(), 1, |i, _| t[i]);
+        let mfull: Vec<f64> = (0..t.len()).map(|i| mt[(i, 0)]).collect();
+        let m = red.reduce_vector(&mfull);
+        let kmax = (0..kr.nrows()).fold(0.0_f64, |a, i| a.max(kr[(i, i)].abs()));
+        let mmax = m.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        if mmax == 0.0 {
+            return Ok(Reduced {
+                red,
+                cm: Vec::new(),
+                m: Vec::new(),
+            });
+        }
+        let c = kmax / (mmax * mmax);
+        Ok(Reduced {
+            red,
+            cm: m.iter().map(|v| c * v).collect(),
+            m,
+        })
+    }
+
+    /// The full nonlinear system (f_int, K_T, f_p + f_Omega and its derivative at load factor
+    /// 1) at the n = 0 cosine displacement `d` (all dof): [`super::nonlinear`].
+    pub fn nonlinear_system(
+        &self,
+        d: &[f64],
+        pressure: f64,
+        omega: f64,
+    ) -> Result<NonlinearSystem, CoreError> {
+        check_loads(pressure, omega)?;
+        assemble_nonlinear(
+            &self.meridian,
+            &self.mesh,
+            &self.zones,
+            d,
+            pressure,
+            omega,
+            self.options.gauss_points,
+        )
+    }
+
+    /// Reduced residual, load norm and (optionally) tangent at reduced dof `y`, load factor
+    /// `lambda`.
+    fn nonlinear_reduced_state(
+        &self,
+        r: &Reduced,
+        y: &[f64],
+        lambda: f64,
+        pressure: f64,
+        omega: f64,
+        tangent: bool,
+    ) -> Result<(Vec<f64>, f64, Vec<f64>), CoreError> {
+        let d = r.red.expand(y);
+        let sys = self.nonlinear_system(&d, pressure, omega)?;
+        let fe = r.red.reduce_vector(&sys.f_ext);
+        let mut res = r.red.reduce_vector(&sys.f_int);
+        let my: f64 = r.m.iter().zip(y).map(|(a, b)| a * b).sum();
+        for (i, ri) in res.iter_mut().enumerate() {
+            *ri -= lambda * fe[i];
+            if !r.cm.is_empty() {
+                *ri += r.cm[i] * my;
+            }
+        }
+        let load = lambda * norm(&fe);
+        let mut kt = Vec::new();
+        if tangent {
+            let nd = d.len();
+            let full = Mat::from_fn(nd, nd, |i, j| {
+                sys.k_t[i * nd + j] - lambda * sys.k_ext[i * nd + j]
+            });
+            let kr = r.red.reduce_matrix(&full);
+            let nr = kr.nrows();
+            kt = vec![0.0; nr * nr];
+            for i in 0..nr {
+                for j in 0..nr {
+                    kt[i * nr + j] = kr[(i, j)];
+                    if !r.cm.is_empty() {
+                        kt[i * nr + j] += r.cm[i] * r.m[j];
+                    }
+                }
+            }
+        }
+        Ok((res, load, kt))
+    }
+
+    /// The geometrically nonlinear axisymmetric equilibrium (n = 0 cosine) under the follower
+    /// pressure `pressure` (along the tirefe normal, positive outward; [`super::prestress`])
+    /// and the rotation `omega` about the axis, by load increments ([`NewtonOptions`]; module
+    /// docs of [`super::nonlinear`] for the energy, the loads and the tangent).
+    ///
+    /// Free shells are treated as by [`ShellModel::static_solve`] (the axial translation removed
+    /// by the rank-one term c m m^T added to the tangent and c m (m^T d) to the residual; an
+    /// unbalanced load is rejected), so the small-load limit is the linear solution.
+    ///
+    /// Errors: non-finite loads ([`CoreError::InvalidParameter`]), bad options
+    /// ([`CoreError::InvalidParameter`]), [`CoreError::UnbalancedLoad`], and
+    /// [`CoreError::NotConverged`] (iteration limit, residual growing a hundredfold over the
+    /// increment's initial residual, a non-positive or non-finite pivot of the reduced
+    /// tangent) with the last converged load factor and the last residual norm. The
+    /// self-correcting scheme returns its state after the last increment; its residual there
+    /// is in the history.
+    pub fn nonlinear_static(
+        &self,
+        pressure: f64,
+        omega: f64,
+        opts: &NewtonOptions,
+    ) -> Result<Equilibrium, CoreError> {
+        check_loads(pressure, omega)?;
+        if opts.increments == 0 {
+            return Err(CoreError::InvalidParameter {
+                what: "load increments",
+                value: 0.0,
+                rule: "must be at least 1",
+            });
+        }
+        if !(opts.tol > 0.0 && opts.tol.is_finite()) {
+            return Err(CoreError::InvalidParameter {
+                what: "Newton tolerance",
+                value: opts.tol,
+                rule: "must be positive and finite",
+            });
+        }
+        let r = self.nonlinear_reduced(pressure)?;
+        let mut y = vec![0.0; r.red.n_reduced()];
+        let mut history = Vec::with_capacity(opts.increments);
+        let mut converged_lambda = 0.0;
+        let fail = |reason: String, lambda: f64, residual: f64| CoreError::NotConverged {
+            reason,
+            load_factor: lambda,
+            residual,
+        };
+        for inc in 1..=opts.increments {
+            let lambda = inc as f64 / opts.increments as f64;
+            let mut rec = IncrementRecord {
+                load_factor: lambda,
+                iterations: 0,
+                residuals: Vec::new(),
+                load_norm: 0.0,
+            };
+            match opts.scheme {
+                Scheme::SelfCorrecting => {
+                    let (mut res, load, mut kt) =
+                        self.nonlinear_reduced_state(&r, &y, lambda, pressure, omega, true)?;
+                    let rn = norm(&res);
+                    rec.residuals.push(rn);
+                    rec.load_norm = load;
+                    if let Err(k) = solve_positive_pivots(&mut kt, &mut res) {
+                        return Err(fail(
+                            format!("non-positive pivot {k} of the reduced tangent"),
+                            converged_lambda,
+                            rn,
+                        ));
+                    }
+                    for (a, b) in y.iter_mut().zip(&res) {
+                        *a -= b;
+                    }
+                    rec.iterations = 1;
+                    let (res, _, _) =
+                        self.nonlinear_reduced_state(&r, &y, lambda, pressure, omega, false)?;
+                    let rn = norm(&res);
+                    rec.residuals.push(rn);
+                    if !rn.is_finite() {
+                        return Err(fail("non-finite residual".into(), converged_lambda, rn));
+                    }
+                }
+                Scheme::Newton => {
+                    let mut last_step = f64::INFINITY;
+                    loop {
+                        let (mut res, load, mut kt) =
+                            self.nonlinear_reduced_state(&r, &y, lambda, pressure, omega, true)?;
+                        let rn = norm(&res);
+                        rec.residuals.push(rn);
+                        rec.load_norm = load;
+                        if !rn.is_finite() {
+                            return Err(fail("non-finite residual".into(), converged_lambda, rn));
+                        }
+                        let yn = norm(&y);
+                        if rn <= opts.tol * load
+                            && (rn == 0.0 || last_step <= opts.tol * yn)
+                        {
+                            break;
+                        }
+                        if rn > 1e2 * rec.residuals[0] {
+                            return Err(fail(
+                                format!(
+                                    "residual growing ({rn:.3e} from {:.3e} at the start of the \
+                                     increment)",
+                                    rec.residuals[0]
+                                ),
+                                converged_lambda,
+                                rn,
+                            ));
+                        }
+                        if rec.iterations >= opts.max_iterations {
+                            return Err(fail(
+                                format!(
+                                    "{} iterations reached at load factor {lambda:.6}",
+                                    opts.max_iterations
+                                ),
+                                converged_lambda,
+                                rn,
+                            ));
+                        }
+                        if let Err(k) = solve_positive_pivots(&mut kt, &mut res) {
+                            return Err(fail(
+                                format!(
+                                    "non-positive pivot {k} of the reduced tangent at load \
+                                     factor {lambda:.6}"
+                                ),
+                                converged_lambda,
+                                rn,
+                            ));
+                        }
+                        for (a, b) in y.iter_mut().zip(&res) {
+                            *a -= b;
+                        }
+                        last_step = norm(&res);
+                        rec.iterations += 1;
+                    }
+                }
+            }
+            converged_lambda = lambda;
+            history.push(rec);
+        }
+        let displacement = r.red.expand(&y);
+        let prestress = self.prestress_nonlinear(displacement.clone(), pressure, omega)?;
+        Ok(Equilibrium {
+            displacement,
+            prestress,
+            history,
+        })
+    }
+
+    /// The prestress of a nonlinear state: N = A eps + B k, M = B eps + D k at every Gauss point
+    /// with the nonlinear strains eps (module docs of [`super::nonlinear`]).
+    pub fn prestress_nonlinear(
+        &self,
+        displacement: Vec<f64>,
+        pressure: f64,
+        omega: f64,
+    ) -> Result<Prestress, CoreError> {
+        check_loads(pressure, omega)?;
+        let nd = self.n_dof();
+        if displacement.len() != nd {
+            return Err(CoreError::Shape {
+                what: "nonlinear static displacement",
+                expected: format!("{nd} dof"),
+                got: format!("{} dof", displacement.len()),
+            });
+        }
+        let resultants = recover_nonlinear_resultants(
+            &self.meridian,
+            &self.mesh,
+            &self.zones,
+            &displacement,
+            self.options.gauss_points,
+        )?;
+        Ok(Prestress {
+            pressure,
+            omega,
+            gauss_points: self.options.gauss_points,
+            resultants,
+            displacement,
+        })
+    }
+}
