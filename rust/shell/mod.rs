@@ -12,7 +12,7 @@
 //! - [`prestress`]: prestress resultants, initial-stress, follower-pressure and centrifugal
 //!   stiffness.
 //! - [`nonlinear`]: the geometrically nonlinear n = 0 equilibrium (Newton-Raphson, follower
-//!   pressure, centrifugal load) and its prestress.
+//!   pressure, centrifugal load), its prestress, and vibration about the deformed state.
 
 pub mod assembly;
 pub mod constraints;

@@ -268,7 +268,11 @@ impl ShellModel {
     }
 
     /// The reduction of harmonic `h`, checking that `k` modes exist in it.
-    fn reduction_for_modes(&self, h: Harmonic, k: usize) -> Result<Reduction, CoreError> {
+    pub(super) fn reduction_for_modes(
+        &self,
+        h: Harmonic,
+        k: usize,
+    ) -> Result<Reduction, CoreError> {
         let red = self.reduction(h)?;
         if k == 0 || k > red.n_reduced() {
             return Err(CoreError::OutOfRange {
@@ -309,7 +313,7 @@ impl ShellModel {
     }
 
     /// The lowest `k` modes of the reduced pencil (kr, mr) of harmonic `h`.
-    fn modes_of_pencil(
+    pub(super) fn modes_of_pencil(
         &self,
         h: Harmonic,
         red: &Reduction,

@@ -21,7 +21,9 @@
 //! t x e_th = -n, x_,s x x_,th = -r_def ((1 + e_s) n + phi_s t), so the work of p (positive
 //! along +n, the convention of [`super::prestress`]) is
 //!
-//!     delta^T f_p = 2 pi p Int r (1 + e_th) [(1 + e_s) delta W + phi_s delta U] ds,
+//! ```text
+//! delta^T f_p = 2 pi p Int r (1 + e_th) [(1 + e_s) delta W + phi_s delta U] ds,
+//! ```
 //!
 //! exact in d (e_s, e_th, phi_s the LINEAR strain and rotation of d: no approximation), and its
 //! derivative K_pd = d f_p / dd; -K_pd at d = 0 is the linearised load stiffness
@@ -33,8 +35,17 @@
 //! part of [`super::prestress::element_centrifugal_softening`]).
 //!
 //! Load factor lambda scales p and Omega^2: R(d, lambda) = f_int(d) - lambda (f_p(d) + f_Omega(d)).
+//!
+//! Vibration: [`ShellModel::modes_prestressed`] about [`Equilibrium::prestress`] uses the
+//! nonlinear resultants on the undeformed geometry; [`ShellModel::modes_deformed`] uses the
+//! stiffness of harmonic n linearised about the deformed state ([`element_deformed_stiffness`]:
+//! the paper's first-order nonlinear stiffness and the follower pressure on the deformed
+//! surface). Note that Sanders' moderate-rotation strain is rotation-invariant only to O(strain):
+//! a rigid rotation of an inflated free sphere keeps omega^2 = p (1 + x) x / I0 (x = w/R), which
+//! the tests check in closed form.
 
 use super::assembly::{check_walls, element_dofs};
+use super::constraints::Reduction;
 use super::element::{
     add_outer_sym, element_frame, element_mask, field_rows, mirror, strains, Family, Harmonic,
     Matrix12, Row, ELEMENT_DOF,
@@ -42,7 +53,6 @@ use super::element::{
 use super::geometry::Meridian;
 use super::laminate::Wall;
 use super::mesh::{Mesh, MeshElement};
-use super::constraints::Reduction;
 use super::model::ShellModel;
 use super::prestress::{check_loads, Prestress, StressResultants};
 use super::quadrature::GaussLegendre;
@@ -164,14 +174,14 @@ pub fn element_nonlinear(
             }
         }
         // Material tangent B_t^T C B_t.
-        for i in 0..6 {
+        for (bi, ci) in ps.bt.iter().zip(&c) {
             let mut cb = Row::ZERO;
-            for (j, bj) in ps.bt.iter().enumerate() {
-                if c[i][j] != 0.0 {
-                    cb = cb + *bj * c[i][j];
+            for (bj, &cij) in ps.bt.iter().zip(ci) {
+                if cij != 0.0 {
+                    cb = cb + *bj * cij;
                 }
             }
-            add_outer_sym(&mut out.k_t, &ps.bt[i], &cb, 0.5 * dv);
+            add_outer_sym(&mut out.k_t, bi, &cb, 0.5 * dv);
         }
         // Initial stress N_s phi_s'^T phi_s'.
         add_outer_sym(&mut out.k_t, &ps.phi_row, &ps.phi_row, 0.5 * dv * s[0]);
@@ -310,7 +320,7 @@ pub fn solve_positive_pivots(a: &mut [f64], b: &mut [f64]) -> Result<(), usize> 
     let scale = (0..n).fold(0.0_f64, |m, i| m.max(a[i * n + i].abs()));
     for k in 0..n {
         let piv = a[k * n + k];
-        if !(piv > 1e-14 * scale) || !piv.is_finite() {
+        if piv.is_nan() || piv <= 1e-14 * scale || !piv.is_finite() {
             return Err(k);
         }
         let (top, rest) = a.split_at_mut((k + 1) * n);
@@ -612,9 +622,7 @@ impl ShellModel {
                             return Err(fail("non-finite residual".into(), converged_lambda, rn));
                         }
                         let yn = norm(&y);
-                        if rn <= opts.tol * load
-                            && (rn == 0.0 || last_step <= opts.tol * yn)
-                        {
+                        if rn <= opts.tol * load && (rn == 0.0 || last_step <= opts.tol * yn) {
                             break;
                         }
                         if rn > 1e2 * rec.residuals[0] {
@@ -699,5 +707,156 @@ impl ShellModel {
             resultants,
             displacement,
         })
+    }
+}
+
+/// Stiffness of harmonic `h` about the deformed n = 0 state `q0` (element n = 0 cosine dof),
+/// without the initial-stress and centrifugal terms: the second variation of the Sanders
+/// energy's strain part and of the follower-pressure work about the deformed geometry.
+///
+/// Material part: f_n Int B_t^T C B_t r ds with the rows of the harmonic-n strains linearised
+/// about the state, eps_s' = e_s + phi_s0 phi_s, gam_sth' = g_sth + phi_s0 phi_th (phi_th0 =
+/// phi0 = 0 for the axisymmetric state; the linear stiffness evaluated on the deformed meridian:
+/// the paper's first-order nonlinear stiffness). Pressure part, from
+/// delta^T K_p d = p Int Int delta . (d_,s x x0_,th + x0_,s x d_,th) with
+/// x0_,s = (1 + e_s0) t - phi_s0 n, x0_,th = r (1 + e_th0) e_th:
+///
+/// ```text
+/// delta^T K_p d = -p f_n Int [delta U (r (1 + e_th0) phi_s + phi_s0 r e_th)
+///                   + delta V r ((1 + e_s0) phi_th + phi_s0 tau)
+///                   + delta W r ((1 + e_th0) e_s + (1 + e_s0) e_th)] ds,
+/// ```
+///
+/// tau = (n U + cos psi V)/r = V' - g_sth; at q0 = 0 it is
+/// [`super::prestress::element_load_stiffness`], and for n = 0 it is -d f_p / dd of
+/// [`element_nonlinear`].
+#[allow(clippy::too_many_arguments)]
+pub fn element_deformed_stiffness(
+    meridian: &Meridian,
+    el: &MeshElement,
+    wall: &Wall,
+    h: Harmonic,
+    quad: &GaussLegendre,
+    q0: &[f64; ELEMENT_DOF],
+    pressure: f64,
+) -> Matrix12 {
+    let (len, k1) = element_frame(meridian, el);
+    let mask = element_mask(h);
+    let mask0 = element_mask(N0_COSINE);
+    let n = h.family.signed_n(h.n);
+    let fac = super::element::circumferential_factor(h.n);
+    let c = wall.abd();
+    let mut km = [[0.0; ELEMENT_DOF]; ELEMENT_DOF];
+    let mut kp = [[0.0; ELEMENT_DOF]; ELEMENT_DOF];
+    for (&xi, &wq) in quad.points().iter().zip(quad.weights()) {
+        let p = meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
+        let f = field_rows(xi, len, k1, &mask);
+        let st = strains(&p, n, &f);
+        let st0 = strains(&p, 0.0, &field_rows(xi, len, k1, &mask0));
+        let (e_s0, e_th0, phi0) = (
+            st0.membrane[0].dot(q0),
+            st0.membrane[1].dot(q0),
+            st0.phi_s.dot(q0),
+        );
+        let bt = [
+            st.membrane[0] + st.phi_s * phi0,
+            st.membrane[1],
+            st.membrane[2] + st.phi_th * phi0,
+            st.bending[0],
+            st.bending[1],
+            st.bending[2],
+        ];
+        let dv = wq * len * p.r * fac;
+        for (bi, ci) in bt.iter().zip(&c) {
+            let mut cb = Row::ZERO;
+            for (bj, &cij) in bt.iter().zip(ci) {
+                if cij != 0.0 {
+                    cb = cb + *bj * cij;
+                }
+            }
+            add_outer_sym(&mut km, bi, &cb, 0.5 * dv);
+        }
+        if pressure != 0.0 {
+            let cp = -pressure * dv;
+            let (a, b) = (1.0 + e_s0, phi0);
+            let tau = f.v[1] - st.membrane[2];
+            let row_u = st.phi_s * (1.0 + e_th0) + st.membrane[1] * b;
+            let row_v = st.phi_th * a + tau * b;
+            let row_w = st.membrane[0] * (1.0 + e_th0) + st.membrane[1] * a;
+            add_outer(&mut kp, &f.u[0], &row_u, cp);
+            add_outer(&mut kp, &f.v[0], &row_v, cp);
+            add_outer(&mut kp, &f.w[0], &row_w, cp);
+        }
+    }
+    mirror(&mut km);
+    for (a, b) in km.iter_mut().zip(&kp) {
+        for (x, y) in a.iter_mut().zip(b) {
+            *x += y;
+        }
+    }
+    km
+}
+
+impl ShellModel {
+    /// The lowest `k` modes of harmonic `n` in `family` about the DEFORMED axisymmetric state of
+    /// `prestress` (its `displacement`, e.g. [`Equilibrium::prestress`] of
+    /// [`ShellModel::nonlinear_static`]): stiffness [`element_deformed_stiffness`] (strain part
+    /// linearised about the state and follower pressure on the deformed surface) + K_sigma
+    /// of the prestress resultants + K_Omega; mass of the reference configuration. The reduced
+    /// stiffness is symmetrised as in [`ShellModel::modes_prestressed`].
+    ///
+    /// Errors: a prestress without displacement ([`CoreError::Shape`]), and those of
+    /// [`ShellModel::modes_prestressed`].
+    pub fn modes_deformed(
+        &self,
+        n: u32,
+        family: Family,
+        k: usize,
+        prestress: &Prestress,
+        solver: &crate::eigen::EigenOptions,
+    ) -> Result<super::model::Modes, CoreError> {
+        let h = Harmonic { n, family };
+        let nd = self.n_dof();
+        if prestress.displacement.len() != nd {
+            return Err(CoreError::Shape {
+                what: "prestress displacement (for the deformed geometry)",
+                expected: format!("{nd} dof"),
+                got: format!("{} dof", prestress.displacement.len()),
+            });
+        }
+        let red = self.reduction_for_modes(h, k)?;
+        let g = self.assemble(h)?;
+        let terms = super::prestress::PrestressTerms {
+            initial_stress: true,
+            load_stiffness: false,
+            centrifugal: true,
+        };
+        let ps = self.prestress_matrices(h, prestress, terms)?;
+        let quad = GaussLegendre::new(self.options.gauss_points)?;
+        let mut kt = &ps.k_sigma + &ps.k_omega;
+        for el in &self.mesh.elements {
+            let dofs = element_dofs(el.nodes);
+            let q0: [f64; ELEMENT_DOF] = dofs.map(|i| prestress.displacement[i]);
+            let ke = element_deformed_stiffness(
+                &self.meridian,
+                el,
+                &self.zones[el.zone],
+                h,
+                &quad,
+                &q0,
+                prestress.pressure,
+            );
+            for (a, &ga) in dofs.iter().enumerate() {
+                for (b, &gb) in dofs.iter().enumerate() {
+                    kt[(ga, gb)] += ke[a][b];
+                }
+            }
+        }
+        let kr = red.reduce_matrix(&kt);
+        let kr = Mat::from_fn(kr.nrows(), kr.ncols(), |i, j| {
+            0.5 * (kr[(i, j)] + kr[(j, i)])
+        });
+        let mr = red.reduce_matrix(&g.m);
+        self.modes_of_pencil(h, &red, &kr, &mr, k, solver)
     }
 }

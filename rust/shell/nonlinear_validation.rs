@@ -76,7 +76,9 @@ fn diff(a: &[f64], b: &[f64]) -> f64 {
 
 /// A generic n = 0 element dof vector (w, u, v = 0, beta, du, dv = 0 per node) of size `a`.
 fn generic_q(a: f64) -> [f64; ELEMENT_DOF] {
-    let vals = [0.7, -0.4, 0.0, 0.9, -1.3, 0.0, -0.5, 0.8, 0.0, -0.6, 1.1, 0.0];
+    let vals = [
+        0.7, -0.4, 0.0, 0.9, -1.3, 0.0, -0.5, 0.8, 0.0, -0.6, 1.1, 0.0,
+    ];
     vals.map(|v| a * v)
 }
 
@@ -108,7 +110,11 @@ fn element_tangents_match_finite_differences_on_arc() {
     let step = 1e-6 * 0.05;
     let (mut err_int, mut err_ext) = (0.0_f64, 0.0_f64);
     let kmax = e.k_t.iter().flatten().fold(0.0_f64, |x, v| x.max(v.abs()));
-    let emax = e.k_ext.iter().flatten().fold(0.0_f64, |x, v| x.max(v.abs()));
+    let emax = e
+        .k_ext
+        .iter()
+        .flatten()
+        .fold(0.0_f64, |x, v| x.max(v.abs()));
     for j in [0usize, 1, 3, 4, 6, 7, 9, 10] {
         let (mut qp, mut qm) = (q, q);
         qp[j] += step;
@@ -137,9 +143,9 @@ fn element_tangents_match_finite_differences_on_arc() {
     };
     let kp = super::prestress::element_load_stiffness(&m, &el, h0, p, &quad);
     let mut d0 = 0.0_f64;
-    for i in 0..ELEMENT_DOF {
-        for j in 0..ELEMENT_DOF {
-            d0 = d0.max((e0.k_ext[i][j] + kp[i][j]).abs());
+    for (r0, rp) in e0.k_ext.iter().zip(&kp) {
+        for (a, b) in r0.iter().zip(rp) {
+            d0 = d0.max((a + b).abs());
         }
     }
     let kpmax = kp.iter().flatten().fold(0.0_f64, |x, v| x.max(v.abs()));
@@ -354,9 +360,22 @@ fn divergence_is_reported() {
     }
 }
 
-fn omegas(model: &ShellModel, n: u32, family: Family, k: usize, ps: &super::prestress::Prestress) -> Vec<f64> {
+fn omegas(
+    model: &ShellModel,
+    n: u32,
+    family: Family,
+    k: usize,
+    ps: &super::prestress::Prestress,
+) -> Vec<f64> {
     model
-        .modes_prestressed_with(n, family, k, ps, PrestressTerms::default(), &EigenOptions::default())
+        .modes_prestressed_with(
+            n,
+            family,
+            k,
+            ps,
+            PrestressTerms::default(),
+            &EigenOptions::default(),
+        )
         .unwrap()
         .eigenvalues
         .iter()
@@ -374,14 +393,18 @@ fn vibration_about_nonlinear_state() {
     // UNDEFORMED geometry (K, K_p on the reference meridian) while the nonlinear resultants
     // equilibrate the pressure on the DEFORMED one (N = p R (1 + x)^2 / 2 instead of p R / 2),
     // so K_sigma + K_p leaves O(p x) = O(p^2) on them: their frequency ratio falls like p
-    // (asserted: halving p divides it by 2 +- 10 %; measured below). The exact cancellation
-    // needs the vibration about the deformed geometry, which is not implemented.
+    // (asserted: halving p divides it by 2 +- 10 %; measured below). About the deformed
+    // geometry (`vibration_about_deformed_geometry`) what is left is the theory's own O(strain)
+    // residual, in closed form.
     // (c) p R/(E h) = 1e-5: frequencies about the nonlinear and the linear prestress agree to
     // O(p^2) of the prestress effect (asserted 1e-6 relative; measured below).
     let h = 0.01;
     let model = sphere(80, h);
     let opts = NewtonOptions::default();
-    let ps = model.nonlinear_static(0.05 * h, 0.0, &opts).unwrap().prestress;
+    let ps = model
+        .nonlinear_static(0.05 * h, 0.0, &opts)
+        .unwrap()
+        .prestress;
     for (n, rigid) in [(0u32, 1usize), (1, 1)] {
         let om = omegas(&model, n, Family::Cosine, rigid + 2, &ps);
         let ratio = om[0].abs() / om[rigid + usize::from(n == 1)];
@@ -393,7 +416,10 @@ fn vibration_about_nonlinear_state() {
         let ps = model.nonlinear_static(q * h, 0.0, &opts).unwrap().prestress;
         let t = omegas(&model, 0, Family::Sine, 2, &ps);
         let tilt = omegas(&model, 1, Family::Cosine, 3, &ps);
-        rot.push((t[0].abs() / t[1], tilt[0].abs().max(tilt[1].abs()) / tilt[2]));
+        rot.push((
+            t[0].abs() / t[1],
+            tilt[0].abs().max(tilt[1].abs()) / tilt[2],
+        ));
     }
     eprintln!("rigid rotations / elastic at p R/(E h) = 2e-3, 1e-3 (torsion, tilt): {rot:?}");
     for (a, b) in [(rot[0].0, rot[1].0), (rot[0].1, rot[1].1)] {
@@ -418,4 +444,128 @@ fn vibration_about_nonlinear_state() {
          (prestress effect {effect:.2e})"
     );
     assert!(worst < 1e-6);
+}
+
+#[test]
+fn vibration_about_deformed_geometry() {
+    // Free sphere h/R = 0.01, 80 elements, p R/(E h) = 0.05 (nonlinear), about the DEFORMED
+    // geometry ([`ShellModel::modes_deformed`]): the translations stay at 0 Hz, the rigid
+    // rotation about the axis takes the closed-form value of the theory (below). Consistency: at p = 0 it is
+    // modes_prestressed exactly (asserted 1e-10 relative), and for n = 0 its stiffness is the
+    // Newton tangent (checked through the element at a generic state, 1e-12 relative).
+    let h = 0.01;
+    let model = sphere(80, h);
+    let opts = NewtonOptions::default();
+    let eq = model.nonlinear_static(0.05 * h, 0.0, &opts).unwrap();
+    let solver = EigenOptions::default();
+    let mut om_all = Vec::new();
+    for (n, family) in [
+        (0u32, Family::Cosine),
+        (0, Family::Sine),
+        (1, Family::Cosine),
+    ] {
+        let om: Vec<f64> = model
+            .modes_deformed(n, family, 4, &eq.prestress, &solver)
+            .unwrap()
+            .eigenvalues
+            .iter()
+            .map(|l| l.signum() * l.abs().sqrt())
+            .collect();
+        eprintln!("deformed geometry n {n} {family:?}: {om:?}");
+        om_all.push(om);
+    }
+    // Translations (zero rotations): at 0 Hz.
+    assert!(om_all[0][0].abs() < 1e-5 * om_all[0][1]);
+    // Torsion: the closed form of the theory. V = r (1 + x) (the rotation of the inflated
+    // sphere, x = w/R) has zero linearised strains, K_sigma energy N (1 + x)^2 (8/3) and K_p
+    // energy -p (1 + x)^3 (4/3), mass I0 (1 + x)^2 (4/3); with the FE's N = p (1 + x)^2 / 2
+    // (conjugate to Sanders' strain, which lacks the e^2/2 of Green's) they leave
+    // omega^2 = p (1 + x) x / I0: Sanders' moderate-rotation energy is rotation-invariant only
+    // to O(strain). Asserted to 1e-4 relative (interpolation of V on arc elements).
+    let k = 2.0 * h / ((1.0 - NU) * 0.05 * h);
+    let x = ((k - 2.0) - ((k - 2.0) * (k - 2.0) - 4.0).sqrt()) / 2.0;
+    let exact = (0.05 * h * (1.0 + x) * x / h).sqrt();
+    eprintln!(
+        "torsion about the deformed sphere: {:.8} vs closed form {exact:.8}",
+        om_all[1][0]
+    );
+    assert!((om_all[1][0] - exact).abs() < 1e-4 * exact);
+    // n = 1: lateral translation at 0 Hz, the tilt (a rotation about a diameter, the same as
+    // the torsion on a sphere) at the same closed form.
+    eprintln!("tilt: {:.10} vs torsion {:.10}", om_all[2][1], om_all[1][0]);
+    assert!(om_all[2][0].abs() < 1e-5 * om_all[2][2]);
+    assert!((om_all[2][1] - exact).abs() < 1e-4 * exact);
+    let zero = model.nonlinear_static(0.0, 0.0, &opts).unwrap().prestress;
+    for n in [0u32, 3] {
+        let a = model
+            .modes_deformed(n, Family::Cosine, 3, &zero, &solver)
+            .unwrap();
+        let b = model
+            .modes_prestressed(n, Family::Cosine, 3, &zero, &solver)
+            .unwrap();
+        for (x, y) in a.eigenvalues.iter().zip(&b.eigenvalues) {
+            assert!((x - y).abs() <= 1e-10 * y.abs().max(1e-6), "{x} {y}");
+        }
+    }
+    // n = 0 element: material + pressure part = K_T - d f_p / dd without the initial stress.
+    let m = &model.meridian;
+    let el = model.mesh.elements[17];
+    let wall = &model.zones[0];
+    let quad = GaussLegendre::new(model.options.gauss_points).unwrap();
+    let q = generic_q(0.03);
+    let pr = 2e-3;
+    let h0 = super::element::Harmonic {
+        n: 0,
+        family: Family::Cosine,
+    };
+    let kd = super::nonlinear::element_deformed_stiffness(m, &el, wall, h0, &quad, &q, pr);
+    let e = element_nonlinear(m, &el, wall, &quad, &q, pr, 0.0);
+    let mut res = [super::prestress::StressResultants::default(); 16];
+    super::nonlinear::element_nonlinear_resultants(m, &el, wall, &quad, &q, &mut res);
+    let ks = super::prestress::element_initial_stress(m, &el, h0, &quad, &res);
+    let mut worst = 0.0_f64;
+    let mut big = 0.0_f64;
+    for i in 0..ELEMENT_DOF {
+        for j in 0..ELEMENT_DOF {
+            // element_initial_stress has N_s phi_s^2 + N_th phi^2 ... for n = 0 phi = phi_th = 0
+            // rows, so it is N_s phi_s'^T phi_s' as in K_T.
+            let want = e.k_t[i][j] - e.k_ext[i][j];
+            worst = worst.max((kd[i][j] + ks[i][j] - want).abs());
+            big = big.max(want.abs());
+        }
+    }
+    eprintln!(
+        "n = 0 deformed stiffness vs Newton tangent: {:.2e} (rel)",
+        worst / big
+    );
+    assert!(worst < 1e-12 * big);
+}
+
+#[test]
+fn rotation_and_pressure_together() {
+    // Clamped torus arc under pressure p R0/(E h) = 1e-3 and rotation Omega = 0.05 (I0 Omega^2
+    // r R0 / (E h) ~ 1e-3 too) in 5 increments: Newton converges (relative residual 1e-10 at
+    // the end); and at 1/100 of both loads (small-load limit) the nonlinear solution is within
+    // 1e-2 of the linear one (measured below; O(load) relative as in
+    // `small_pressure_tends_to_linear`).
+    let model = clamped_torus_arc(30, 0.01);
+    let p = 1e-3 * 0.01 / 0.3;
+    let opts = NewtonOptions {
+        increments: 5,
+        ..NewtonOptions::default()
+    };
+    let eq = model.nonlinear_static(p, 0.05, &opts).unwrap();
+    let last = eq.history.last().unwrap();
+    let rho = last.residuals.last().unwrap() / last.load_norm;
+    eprintln!(
+        "pressure + rotation: iterations {:?}, final relative residual {rho:.2e}",
+        eq.history.iter().map(|r| r.iterations).collect::<Vec<_>>()
+    );
+    assert!(rho <= 1e-10);
+    let (ps, om) = (p / 100.0, 0.05 / 10.0);
+    let nl = model.nonlinear_static(ps, om, &opts).unwrap();
+    let lin = model.static_solve(ps, om).unwrap();
+    let rel = diff(&nl.displacement, &lin) / norm(&lin);
+    eprintln!("small pressure + rotation: nonlinear vs linear {rel:.2e}");
+    assert!(rel < 1e-2);
 }

@@ -27,8 +27,10 @@
 //! harmonic (t_,s = -n/R1, n_,s = t/R1, t_,th = cos psi e_th, n_,th = sin psi e_th,
 //! e_th,th = -cos psi t - sin psi n). Hence
 //!
-//!     delta^T K_p d = -p f_n Int [delta U phi_s(d) + delta V phi_th(d)
-//!                                 + delta W (e_s(d) + e_th(d))] r ds.
+//! ```text
+//! delta^T K_p d = -p f_n Int [delta U phi_s(d) + delta V phi_th(d)
+//!                             + delta W (e_s(d) + e_th(d))] r ds.
+//! ```
 //!
 //! Integrating by parts, the integrand is symmetric in (d, delta) except for the edge term
 //! p f_n [r U delta W] at the meridian's ends (the circumferential parts are symmetric after
