@@ -16,7 +16,7 @@ use crate::eigen::{self, EigenOptions, Method};
 use crate::error::CoreError;
 use crate::shell::{
     BoundaryCondition, Component, Dof, DofRef, ElementOptions, Family, Harmonic, LinearConstraint,
-    MassMoments, Meridian, Mesh, Ply, Segment, SegmentMesh, ShellModel, Wall,
+    MassMoments, Meridian, Mesh, NewtonOptions, Ply, Segment, SegmentMesh, ShellModel, Wall,
 };
 
 pyo3::create_exception!(
@@ -28,7 +28,9 @@ pyo3::create_exception!(
 
 fn to_pyerr(e: CoreError) -> PyErr {
     match e {
-        CoreError::NoConvergence { .. } => ConvergenceError::new_err(e.to_string()),
+        CoreError::NoConvergence { .. } | CoreError::NotConverged { .. } => {
+            ConvergenceError::new_err(e.to_string())
+        }
         _ => PyValueError::new_err(e.to_string()),
     }
 }
@@ -317,7 +319,7 @@ struct HarmonicModes {
 #[pyfunction]
 #[pyo3(signature = (segments, walls, mesh, bcs, constraints, harmonics, families, k,
                     gauss_points=8, rotary_inertia=false, keep_shapes=true, solver="auto",
-                    pressure=0.0, omega=0.0))]
+                    pressure=0.0, omega=0.0, equilibrium="linear", increments=10))]
 #[allow(clippy::too_many_arguments)]
 fn shell_modes<'py>(
     py: Python<'py>,
@@ -335,7 +337,22 @@ fn shell_modes<'py>(
     solver: &str,
     pressure: f64,
     omega: f64,
+    equilibrium: &str,
+    increments: usize,
 ) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
+    let nonlinear = match equilibrium {
+        "linear" => false,
+        "nonlinear" => true,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "equilibrium = {other:?} must be 'linear' or 'nonlinear'"
+            )))
+        }
+    };
+    let newton = NewtonOptions {
+        increments,
+        ..Default::default()
+    };
     let method = match solver {
         "auto" => Method::Auto,
         "dense" => Method::Dense,
@@ -370,17 +387,22 @@ fn shell_modes<'py>(
         gauss_points,
         rotary_inertia,
     };
-    let (model, prestress, results) = detached(py, "shell_modes", move || {
+    let (model, prestress, history, results) = detached(py, "shell_modes", move || {
         let model = spec.build()?;
         // The prestressed state is solved once and reused for every harmonic.
-        let prestress = if pressure != 0.0 || omega != 0.0 || !pressure.is_finite() {
-            Some(model.prestress(pressure, omega)?)
-        } else {
-            None
+        let loaded = pressure != 0.0 || omega != 0.0 || !pressure.is_finite();
+        let (prestress, history) = match (loaded, nonlinear) {
+            (false, _) => (None, Vec::new()),
+            (true, false) => (Some(model.prestress(pressure, omega)?), Vec::new()),
+            (true, true) => {
+                let eq = model.nonlinear_static(pressure, omega, &newton)?;
+                (Some(eq.prestress), eq.history)
+            }
         };
         let mut out = Vec::with_capacity(harmonics.len());
         for (&n, &family) in harmonics.iter().zip(&fams) {
             let m = match &prestress {
+                Some(p) if nonlinear => model.modes_deformed(n, family, k, p, &eigen_options)?,
                 Some(p) => model.modes_prestressed(n, family, k, p, &eigen_options)?,
                 None => model.modes_with(n, family, k, &eigen_options)?,
             };
@@ -410,7 +432,7 @@ fn shell_modes<'py>(
                 half_bandwidth: m.half_bandwidth,
             });
         }
-        Ok((model, prestress, out))
+        Ok((model, prestress, history, out))
     })?;
     let nodes = nodes_dict(py, &model.meridian, &model.mesh)?;
     if let Some(p) = prestress {
@@ -423,6 +445,17 @@ fn shell_modes<'py>(
         nodes.set_item("gauss_points", p.gauss_points)?;
         nodes.set_item("n_s", PyArray1::from_vec(py, ns))?;
         nodes.set_item("n_theta", PyArray1::from_vec(py, nt))?;
+    }
+    if !history.is_empty() {
+        let rows: Vec<(f64, usize, Vec<f64>)> = history
+            .into_iter()
+            .map(|h| {
+                let scale = if h.load_norm > 0.0 { h.load_norm } else { 1.0 };
+                let rel = h.residuals.iter().map(|r| r / scale).collect();
+                (h.load_factor, h.iterations, rel)
+            })
+            .collect();
+        nodes.set_item("history", rows)?;
     }
     let mut dicts = Vec::with_capacity(results.len());
     for r in results {

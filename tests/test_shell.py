@@ -424,3 +424,29 @@ def test_thick_clamped_cylinder_differs_from_adina_as_shear_deformation_says():
     assert np.allclose(f, sanders_fe, rtol=5e-4)
     excess = f / np.array(adina) - 1
     assert np.all(excess > -5e-4) and np.all(excess < 0.025), excess
+
+
+def test_nonlinear_equilibrium_from_python():
+    import tirefe
+
+    wall = Wall.isotropic(E=2.0e11, nu=NU, h=0.5e-3, rho=7850.0)
+    band = ShellModel(
+        [Arc((0.2847, -0.0447), (0.2847, 0.0447), centre=(0.24, 0.0))],
+        wall,
+        elements=20,
+        bcs={"start": "fixed", "end": "fixed"},
+    )
+    # Small pressure: the nonlinear state tends to the linear one (difference O(p^2)).
+    lin = band.modes(n=[0, 3], k=2, pressure=2e3)
+    nl = band.modes(n=[0, 3], k=2, pressure=2e3, equilibrium="nonlinear", increments=2)
+    assert np.allclose(nl.frequencies_hz, lin.frequencies_hz, rtol=1e-4)
+    assert nl.equilibrium == "nonlinear" and len(nl.history) == 2
+    load_factor, iterations, residuals = nl.history[-1]
+    assert load_factor == 1.0 and residuals[-1] < 1e-9 and iterations == len(residuals) - 1
+    # Newton converges quadratically: each residual about the square of the previous.
+    r = np.array(residuals[:3])
+    assert np.all(r[1:] < 10 * r[:-1] ** 2 + 1e-12)
+    with pytest.raises(tirefe.ConvergenceError, match="load factor"):
+        band.modes(n=1, pressure=1e12, equilibrium="nonlinear", increments=1)
+    with pytest.raises(ValueError, match="equilibrium = 'exact' must be one of"):
+        band.modes(n=1, pressure=1e5, equilibrium="exact")

@@ -49,6 +49,8 @@ def shell_modes(
     solver: str = "auto",
     pressure: float = 0.0,
     omega: float = 0.0,
+    equilibrium: str = "linear",
+    increments: int = 10,
 ) -> tuple[Nodes, list[dict[str, object]]]:
     """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""
 

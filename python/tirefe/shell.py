@@ -246,6 +246,9 @@ class ShellModes:
     static_displacement : for a prestressed solve, the n = 0 static displacement, shape
         (nodes, 6); ``None`` without load.
     n_s, n_theta : the prestress resultants N_s0, N_th0 (N/m), shape (elements, Gauss points).
+    equilibrium : ``"linear"`` or ``"nonlinear"``: how the prestressed state was solved.
+    history : for the nonlinear equilibrium, one ``(load factor, iterations, residual norms)``
+        per load increment (residuals relative to the load).
     """
 
     harmonics: np.ndarray
@@ -267,6 +270,8 @@ class ShellModes:
     static_displacement: np.ndarray | None = None
     n_s: np.ndarray | None = None
     n_theta: np.ndarray | None = None
+    equilibrium: str = "linear"
+    history: tuple[tuple[float, int, tuple[float, ...]], ...] = ()
 
     def row(self, n: int, family: str = "cos") -> int:
         """The row index of harmonic ``n`` in ``family``."""
@@ -465,6 +470,8 @@ class ShellModel:
         solver: str = "auto",
         pressure: float = 0.0,
         omega: float = 0.0,
+        equilibrium: str = "linear",
+        increments: int = 10,
     ) -> ShellModes:
         """The lowest ``k`` modes of every harmonic in ``n``.
 
@@ -482,12 +489,22 @@ class ShellModel:
         harmonic vibrates about it with the initial-stress stiffness of its resultants, the
         load stiffness of the follower pressure and the centrifugal softening. With ``omega``
         the frequencies are those seen in the rotating frame, without the Coriolis coupling.
+
+        ``equilibrium="nonlinear"`` solves the n = 0 state with Sanders' moderate-rotation
+        strains, the pressure following the deformed surface and the centrifugal load on the
+        deformed radius (Newton-Raphson over ``increments`` equal load steps), and vibrates
+        about the deformed geometry; a solve that does not converge raises
+        :class:`tirefe.ConvergenceError` with the load factor reached and the last residual.
+        ``"linear"`` (default) uses the linear static state and the undeformed geometry.
         """
         ns = check.harmonics("n", n)
         if isinstance(k, bool) or not isinstance(k, int) or k < 1:
             raise ValueError(f"k = {k!r} must be an integer >= 1")
         check.choice("family", family, ("auto", "cos", "sin", "both"))
         check.choice("solver", solver, ("auto", "dense", "shift_invert"))
+        check.choice("equilibrium", equilibrium, ("linear", "nonlinear"))
+        if isinstance(increments, bool) or not isinstance(increments, int) or increments < 1:
+            raise ValueError(f"increments = {increments!r} must be an integer >= 1")
         rows: list[tuple[int, str]] = []
         for nn in ns:
             if family in ("cos", "sin"):
@@ -507,6 +524,8 @@ class ShellModel:
             solver=solver,
             pressure=check.finite("pressure", pressure),
             omega=check.finite("omega", omega),
+            equilibrium=equilibrium,
+            increments=increments,
         )
         nn = len(nodes["s"])
         shapes = np.stack([d["shapes"].reshape(k, nn, 6) for d in out]) if keep_shapes else None
@@ -533,6 +552,8 @@ class ShellModel:
                 else None
             ),
             n_s=(nodes["n_s"].reshape(-1, nodes["gauss_points"]) if "n_s" in nodes else None),
+            equilibrium=equilibrium,
+            history=tuple((float(a), int(b), tuple(c)) for a, b, c in nodes.get("history", [])),
             n_theta=(
                 nodes["n_theta"].reshape(-1, nodes["gauss_points"]) if "n_theta" in nodes else None
             ),
