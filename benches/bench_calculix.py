@@ -7,7 +7,9 @@ tests/test_calculix.py). The reference is tirefe with 30 elements (converged to 
 CalculiX results approach it as the mesh is refined). For each code, meshes are refined until
 the worst error over n = 0..8 is below 1 %, and the time of that first mesh is reported (tirefe:
 best of 5 solves of n = 0..8; CalculiX: the ccx wall time of one run, 50 modes). Prints a
-markdown table; timings only, nothing asserted.
+markdown table per load case (no pressure, and an inflation of 5 bar: the band is traversed
+clockwise, so its normal points into the torus and the inflating pressure is negative in
+tirefe's sign convention); timings only, nothing asserted.
 """
 
 from __future__ import annotations
@@ -36,8 +38,8 @@ def band(elements: int) -> ShellModel:
     )
 
 
-def tirefe_lowest(model: ShellModel) -> np.ndarray:
-    res = model.modes(n=NS, k=3, family="auto", keep_shapes=False)
+def tirefe_lowest(model: ShellModel, pressure: float = 0.0) -> np.ndarray:
+    res = model.modes(n=NS, k=3, family="auto", keep_shapes=False, pressure=pressure)
     return np.array(
         [min(res.frequencies_hz[i, 0] for i in np.flatnonzero(res.harmonics == n)) for n in NS]
     )
@@ -52,14 +54,14 @@ def best_of(f, repeats: int = 5) -> float:
     return min(times)
 
 
-def run(threads: int = 2) -> list[dict[str, object]]:
-    ref = tirefe_lowest(band(30))
+def run(threads: int = 2, pressure: float = 0.0) -> list[dict[str, object]]:
+    ref = tirefe_lowest(band(30), pressure)
     rows: list[dict[str, object]] = []
     for ne in (2, 3, 4, 6, 8, 12):
         model = band(ne)
-        err = float(np.max(np.abs(tirefe_lowest(model) / ref - 1)))
+        err = float(np.max(np.abs(tirefe_lowest(model, pressure) / ref - 1)))
         if err < 0.01:
-            t = best_of(lambda m=model: tirefe_lowest(m))
+            t = best_of(lambda m=model: tirefe_lowest(m, pressure))
             rows.append(
                 {
                     "code": "tirefe",
@@ -72,7 +74,7 @@ def run(threads: int = 2) -> list[dict[str, object]]:
             break
     for nm, nc in ((6, 32), (8, 48), (12, 64), (16, 64), (24, 64)):
         res = cx.calculix_modes(
-            band(30), n_circumferential=nc, k=50, n_meridian=nm, threads=threads
+            band(30), n_circumferential=nc, k=50, n_meridian=nm, threads=threads, pressure=pressure
         )
         low = res.lowest_per_n(NS)
         err = float(np.nanmax(np.abs(low / ref - 1)))
@@ -92,16 +94,18 @@ def run(threads: int = 2) -> list[dict[str, object]]:
 
 
 def main() -> None:
-    rows = run()
-    print("| code | mesh | dof (approx.) | time to n = 0..8 (s) | worst error vs reference |")
-    print("|---|---|---|---|---|")
-    for r in rows:
-        print(
-            f"| {r['code']} | {r['mesh']} | {r['dof']} | {r['time_s']:.4g} | "
-            f"{100 * float(r['max_err']):.2f} % |"
-        )
-    if len(rows) == 2:
-        print(f"\nCalculiX / tirefe time ratio: {rows[1]['time_s'] / rows[0]['time_s']:.3g}")
+    for title, pressure in (("no pressure", 0.0), ("inflated to 5 bar", -5.0e5)):
+        rows = run(pressure=pressure)
+        print(f"\n{title}:\n")
+        print("| code | mesh | dof (approx.) | time to n = 0..8 (s) | worst error vs reference |")
+        print("|---|---|---|---|---|")
+        for r in rows:
+            print(
+                f"| {r['code']} | {r['mesh']} | {r['dof']} | {r['time_s']:.4g} | "
+                f"{100 * float(r['max_err']):.2f} % |"
+            )
+        if len(rows) == 2:
+            print(f"\nCalculiX / tirefe time ratio: {rows[1]['time_s'] / rows[0]['time_s']:.3g}")
 
 
 if __name__ == "__main__":
