@@ -441,6 +441,28 @@ impl ShellModel {
         t
     }
 
+    /// A shell free to translate along its axis must carry a load without axial resultant.
+    /// The exact resultant of the pressure on the reference surface is
+    /// 2 pi p Int n_z r ds = -pi p (r_end^2 - r_start^2); the centrifugal load is radial. (The
+    /// discrete f . t differs from it by the interpolation error of the translation on curved
+    /// elements, so it is not used.)
+    pub(super) fn check_axial_balance(&self, pressure: f64) -> Result<(), CoreError> {
+        let last = self.mesh.n_nodes() - 1;
+        let (ra, rb) = (self.mesh.node_r[0], self.mesh.node_r[last]);
+        let resultant = -std::f64::consts::PI * pressure * (rb * rb - ra * ra);
+        let area: f64 = (0..last)
+            .map(|i| {
+                let ds = self.mesh.node_s[i + 1] - self.mesh.node_s[i];
+                std::f64::consts::PI * (self.mesh.node_r[i] + self.mesh.node_r[i + 1]) * ds
+            })
+            .sum();
+        let scale = pressure.abs() * area;
+        if resultant.abs() > 1e-9 * scale {
+            return Err(CoreError::UnbalancedLoad { resultant, scale });
+        }
+        Ok(())
+    }
+
     /// Linear static solve of the axisymmetric problem (n = 0, cosine family): K d = f with f
     /// the consistent load of a uniform pressure `pressure` along the normal (positive along
     /// (sin psi, -cos psi): outward on a meridian traversed counter-clockwise) plus the
@@ -488,23 +510,7 @@ impl ShellModel {
         let g = self.assemble(h)?;
         let mut kr = red.reduce_matrix(&g.k);
         if free_axially {
-            // Exact axial resultant of the loads on the exact surface: the pressure gives
-            // 2 pi p Int n_z r ds = -2 pi p Int r dr = -pi p (r_end^2 - r_start^2); the
-            // centrifugal load is radial. (The discrete f . t differs from it by the
-            // interpolation error of the translation on curved elements, so it is not used.)
-            let last = self.mesh.n_nodes() - 1;
-            let (ra, rb) = (self.mesh.node_r[0], self.mesh.node_r[last]);
-            let resultant = -std::f64::consts::PI * pressure * (rb * rb - ra * ra);
-            let area: f64 = (0..last)
-                .map(|i| {
-                    let ds = self.mesh.node_s[i + 1] - self.mesh.node_s[i];
-                    std::f64::consts::PI * (self.mesh.node_r[i] + self.mesh.node_r[i + 1]) * ds
-                })
-                .sum();
-            let scale = pressure.abs() * area;
-            if resultant.abs() > 1e-9 * scale {
-                return Err(CoreError::UnbalancedLoad { resultant, scale });
-            }
+            self.check_axial_balance(pressure)?;
             // t^T M d = 0 through the rank-one term c m m^T, m = T^T M t (module docs of
             // `static_solve`).
             let mt = &g.m * Mat::from_fn(t.len(), 1, |i, _| t[i]);

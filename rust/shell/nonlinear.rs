@@ -429,21 +429,9 @@ impl ShellModel {
                 m: Vec::new(),
             });
         }
-        // As in `static_solve`: the exact axial resultant of the pressure on the reference
-        // surface, and the rank-one term c m m^T with c = max K_ii / max m_i^2.
-        let last = self.mesh.n_nodes() - 1;
-        let (ra, rb) = (self.mesh.node_r[0], self.mesh.node_r[last]);
-        let resultant = -std::f64::consts::PI * pressure * (rb * rb - ra * ra);
-        let area: f64 = (0..last)
-            .map(|i| {
-                let ds = self.mesh.node_s[i + 1] - self.mesh.node_s[i];
-                std::f64::consts::PI * (self.mesh.node_r[i] + self.mesh.node_r[i + 1]) * ds
-            })
-            .sum();
-        let scale = pressure.abs() * area;
-        if resultant.abs() > 1e-9 * scale {
-            return Err(CoreError::UnbalancedLoad { resultant, scale });
-        }
+        // As in `static_solve`: the axial balance, and the rank-one term c m m^T with
+        // c = max K_ii / max m_i^2.
+        self.check_axial_balance(pressure)?;
         let g = self.assemble(N0_COSINE)?;
         let kr = red.reduce_matrix(&g.k);
         let mt = &g.m * Mat::from_fn(t.len(), 1, |i, _| t[i]);
