@@ -190,6 +190,8 @@ struct ShellSpec {
     constraints: Vec<ConstraintSpec>,
     gauss_points: usize,
     rotary_inertia: bool,
+    /// One flag per zone: does the pressure act on it (None: all)?
+    loaded_zones: Option<Vec<bool>>,
 }
 
 impl ShellSpec {
@@ -232,10 +234,16 @@ impl ShellSpec {
                 })
             })
             .collect::<Result<Vec<_>, CoreError>>()?;
-        ShellModel::new(meridian, walls, &mesh, bcs, constraints)?.with_options(ElementOptions {
-            gauss_points: self.gauss_points,
-            rotary_inertia: self.rotary_inertia,
-        })
+        let model = ShellModel::new(meridian, walls, &mesh, bcs, constraints)?.with_options(
+            ElementOptions {
+                gauss_points: self.gauss_points,
+                rotary_inertia: self.rotary_inertia,
+            },
+        )?;
+        match self.loaded_zones {
+            Some(flags) => model.with_loaded_zones(flags),
+            None => Ok(model),
+        }
     }
 }
 
@@ -319,7 +327,8 @@ struct HarmonicModes {
 #[pyfunction]
 #[pyo3(signature = (segments, walls, mesh, bcs, constraints, harmonics, families, k,
                     gauss_points=8, rotary_inertia=false, keep_shapes=true, solver="auto",
-                    pressure=0.0, omega=0.0, equilibrium="linear", increments=10))]
+                    pressure=0.0, omega=0.0, equilibrium="linear", increments=10,
+                    loaded_zones=None))]
 #[allow(clippy::too_many_arguments)]
 fn shell_modes<'py>(
     py: Python<'py>,
@@ -339,6 +348,7 @@ fn shell_modes<'py>(
     omega: f64,
     equilibrium: &str,
     increments: usize,
+    loaded_zones: Option<Vec<bool>>,
 ) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
     let nonlinear = match equilibrium {
         "linear" => false,
@@ -386,6 +396,7 @@ fn shell_modes<'py>(
         constraints,
         gauss_points,
         rotary_inertia,
+        loaded_zones,
     };
     let (model, prestress, history, results) = detached(py, "shell_modes", move || {
         let model = spec.build()?;
@@ -445,6 +456,10 @@ fn shell_modes<'py>(
         nodes.set_item("gauss_points", p.gauss_points)?;
         nodes.set_item("n_s", PyArray1::from_vec(py, ns))?;
         nodes.set_item("n_theta", PyArray1::from_vec(py, nt))?;
+        let ms: Vec<f64> = p.resultants.iter().map(|r| r.m_s).collect();
+        let mt: Vec<f64> = p.resultants.iter().map(|r| r.m_th).collect();
+        nodes.set_item("m_s", PyArray1::from_vec(py, ms))?;
+        nodes.set_item("m_theta", PyArray1::from_vec(py, mt))?;
     }
     if !history.is_empty() {
         let rows: Vec<(f64, usize, Vec<f64>)> = history
@@ -518,6 +533,7 @@ fn shell_matrices<'py>(
         constraints,
         gauss_points,
         rotary_inertia,
+        loaded_zones: None,
     };
     let (k, m, free) = detached(py, "shell_matrices", move || {
         let model = spec.build()?;

@@ -51,6 +51,7 @@ def shell_modes(
     omega: float = 0.0,
     equilibrium: str = "linear",
     increments: int = 10,
+    loaded_zones: list[bool] | None = None,
 ) -> tuple[Nodes, list[dict[str, object]]]:
     """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""
 

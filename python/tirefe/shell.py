@@ -246,6 +246,7 @@ class ShellModes:
     static_displacement : for a prestressed solve, the n = 0 static displacement, shape
         (nodes, 6); ``None`` without load.
     n_s, n_theta : the prestress resultants N_s0, N_th0 (N/m), shape (elements, Gauss points).
+    m_s, m_theta : the prestress moments M_s0, M_th0 (N m/m), same shape.
     equilibrium : ``"linear"`` or ``"nonlinear"``: how the prestressed state was solved.
     history : for the nonlinear equilibrium, one ``(load factor, iterations, residual norms)``
         per load increment (residuals relative to the load).
@@ -270,6 +271,8 @@ class ShellModes:
     static_displacement: np.ndarray | None = None
     n_s: np.ndarray | None = None
     n_theta: np.ndarray | None = None
+    m_s: np.ndarray | None = None
+    m_theta: np.ndarray | None = None
     equilibrium: str = "linear"
     history: tuple[tuple[float, int, tuple[float, ...]], ...] = ()
 
@@ -351,6 +354,8 @@ class ShellModel:
     gauss_points : Gauss-Legendre points per element (8 integrates lines and arcs to
         round-off).
     rotary_inertia : include the I1, I2 terms in the mass matrix.
+    loaded_zones : one flag per segment: does the pressure of :meth:`modes` act on it? Default:
+        every segment (a tire's wheel plate is not loaded: the rim closes the cavity).
     """
 
     segments: Sequence[Segment]
@@ -361,6 +366,7 @@ class ShellModel:
     gauss_points: int = 8
     rotary_inertia: bool = False
     element_size: float | None = None
+    loaded_zones: Sequence[bool] | None = None
 
     def __post_init__(self) -> None:
         segs = tuple(self.segments)
@@ -380,6 +386,14 @@ class ShellModel:
             if not isinstance(w, Wall):
                 raise ValueError(f"walls[{i}] = {w!r} is not a Wall")
         object.__setattr__(self, "walls", walls)
+        if self.loaded_zones is not None:
+            flags = tuple(self.loaded_zones)
+            if len(flags) != len(segs) or not all(isinstance(f, (bool, np.bool_)) for f in flags):
+                raise ValueError(
+                    f"loaded_zones = {self.loaded_zones!r}: give one bool per segment "
+                    f"({len(segs)} segments)"
+                )
+            object.__setattr__(self, "loaded_zones", tuple(bool(f) for f in flags))
         object.__setattr__(self, "_mesh", self._mesh_spec())
         nodes = _core.shell_mesh([s._spec() for s in segs], self._mesh)  # type: ignore[attr-defined]
         object.__setattr__(self, "_nodes", nodes)
@@ -526,8 +540,13 @@ class ShellModel:
             omega=check.finite("omega", omega),
             equilibrium=equilibrium,
             increments=increments,
+            loaded_zones=None if self.loaded_zones is None else list(self.loaded_zones),
         )
         nn = len(nodes["s"])
+        per_gauss = {
+            key: nodes[key].reshape(-1, nodes["gauss_points"]) if key in nodes else None
+            for key in ("n_s", "n_theta", "m_s", "m_theta")
+        }
         shapes = np.stack([d["shapes"].reshape(k, nn, 6) for d in out]) if keep_shapes else None
         return ShellModes(
             harmonics=np.array([d["n"] for d in out]),
@@ -551,10 +570,7 @@ class ShellModel:
                 if "static_displacement" in nodes
                 else None
             ),
-            n_s=(nodes["n_s"].reshape(-1, nodes["gauss_points"]) if "n_s" in nodes else None),
             equilibrium=equilibrium,
             history=tuple((float(a), int(b), tuple(c)) for a, b, c in nodes.get("history", [])),
-            n_theta=(
-                nodes["n_theta"].reshape(-1, nodes["gauss_points"]) if "n_theta" in nodes else None
-            ),
+            **per_gauss,
         )

@@ -94,17 +94,19 @@ pub fn assemble(
     })
 }
 
-/// Consistent load vector of a uniform normal pressure (nonzero only for n = 0, cosine).
+/// Consistent load vector of a uniform normal pressure on the zones flagged in `loaded_zones`
+/// (nonzero only for n = 0, cosine).
 pub fn assemble_pressure_load(
     meridian: &Meridian,
     mesh: &Mesh,
     h: Harmonic,
     pressure: f64,
+    loaded_zones: &[bool],
     options: &ElementOptions,
 ) -> Result<Vec<f64>, CoreError> {
     let quad = GaussLegendre::new(options.gauss_points)?;
     let mut f = vec![0.0; NODE_DOF * mesh.n_nodes()];
-    for el in &mesh.elements {
+    for el in mesh.elements.iter().filter(|el| loaded_zones[el.zone]) {
         let fe = element_pressure_load(meridian, el, h, pressure, &quad);
         for (a, g) in element_dofs(el.nodes).into_iter().enumerate() {
             f[g] += fe[a];

@@ -32,6 +32,9 @@ pub struct ShellModel {
     pub bcs: Vec<BoundaryCondition>,
     pub constraints: Vec<LinearConstraint>,
     pub options: ElementOptions,
+    /// Per zone: does the pressure act on it? All true by default; a tire's wheel plate is not
+    /// loaded by the inflation pressure (the cavity is closed by the rim).
+    pub loaded_zones: Vec<bool>,
 }
 
 /// The displacement component a mode is dominated by.
@@ -145,6 +148,7 @@ impl ShellModel {
                 }
             }
         }
+        let loaded_zones = vec![true; zones.len()];
         Ok(Self {
             meridian,
             zones,
@@ -152,7 +156,23 @@ impl ShellModel {
             bcs,
             constraints,
             options: ElementOptions::default(),
+            loaded_zones,
         })
+    }
+
+    /// Say which zones the pressure acts on (one flag per zone; default all).
+    ///
+    /// Errors: not one flag per zone ([`CoreError::Shape`]).
+    pub fn with_loaded_zones(mut self, loaded: Vec<bool>) -> Result<Self, CoreError> {
+        if loaded.len() != self.zones.len() {
+            return Err(CoreError::Shape {
+                what: "loaded zones (one flag per zone)",
+                expected: format!("{} flags", self.zones.len()),
+                got: format!("{} flags", loaded.len()),
+            });
+        }
+        self.loaded_zones = loaded;
+        Ok(self)
     }
 
     /// Replace the element options (validated).
@@ -178,13 +198,21 @@ impl ShellModel {
         assemble(&self.meridian, &self.mesh, &self.zones, h, &self.options)
     }
 
-    /// Consistent load vector of a uniform normal pressure (n = 0 cosine), all dof.
+    /// Consistent load vector of a uniform normal pressure on the loaded zones (n = 0 cosine),
+    /// all dof.
     pub fn pressure_load(&self, pressure: f64) -> Result<Vec<f64>, CoreError> {
         let h = Harmonic {
             n: 0,
             family: Family::Cosine,
         };
-        assemble_pressure_load(&self.meridian, &self.mesh, h, pressure, &self.options)
+        assemble_pressure_load(
+            &self.meridian,
+            &self.mesh,
+            h,
+            pressure,
+            &self.loaded_zones,
+            &self.options,
+        )
     }
 
     /// The axis regularity conditions of harmonic `h`: (fixed dof, constraints).
@@ -442,18 +470,28 @@ impl ShellModel {
     }
 
     /// A shell free to translate along its axis must carry a load without axial resultant.
-    /// The exact resultant of the pressure on the reference surface is
-    /// 2 pi p Int n_z r ds = -pi p (r_end^2 - r_start^2); the centrifugal load is radial. (The
-    /// discrete f . t differs from it by the interpolation error of the translation on curved
-    /// elements, so it is not used.)
+    /// The exact resultant of the pressure on the reference surface of a loaded segment is
+    /// 2 pi p Int n_z r ds = -pi p (r_end^2 - r_start^2), summed over the loaded segments; the
+    /// centrifugal load is radial. (The discrete f . t differs from it by the interpolation
+    /// error of the translation on curved elements, so it is not used.)
     pub(super) fn check_axial_balance(&self, pressure: f64) -> Result<(), CoreError> {
-        let last = self.mesh.n_nodes() - 1;
-        let (ra, rb) = (self.mesh.node_r[0], self.mesh.node_r[last]);
-        let resultant = -std::f64::consts::PI * pressure * (rb * rb - ra * ra);
-        let area: f64 = (0..last)
-            .map(|i| {
-                let ds = self.mesh.node_s[i + 1] - self.mesh.node_s[i];
-                std::f64::consts::PI * (self.mesh.node_r[i] + self.mesh.node_r[i + 1]) * ds
+        let pi = std::f64::consts::PI;
+        let mut resultant = 0.0;
+        for (i, _) in self.loaded_zones.iter().enumerate().filter(|(_, &on)| on) {
+            let (sa, sb) = self.meridian.segment_range(i);
+            let ra = self.meridian.eval_in_segment(i, sa).r;
+            let rb = self.meridian.eval_in_segment(i, sb).r;
+            resultant -= pi * pressure * (rb * rb - ra * ra);
+        }
+        let area: f64 = self
+            .mesh
+            .elements
+            .iter()
+            .filter(|el| self.loaded_zones[el.zone])
+            .map(|el| {
+                let [a, b] = el.nodes;
+                let ds = self.mesh.node_s[b] - self.mesh.node_s[a];
+                pi * (self.mesh.node_r[a] + self.mesh.node_r[b]) * ds
             })
             .sum();
         let scale = pressure.abs() * area;
@@ -598,6 +636,7 @@ impl ShellModel {
             &self.meridian,
             &self.mesh,
             &self.zones,
+            &self.loaded_zones,
             h,
             prestress,
             terms,
@@ -645,5 +684,61 @@ impl ShellModel {
         });
         let mr = red.reduce_matrix(&g.m);
         self.modes_of_pencil(h, &red, &kr, &mr, k, solver)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shell::geometry::Segment;
+
+    /// A free open cylinder (R = 1 m, h = 0.01 m, two 2 m zones) with the pressure on the
+    /// first zone only. Far from the band edge the loaded zone carries the membrane hoop
+    /// solution w = p R^2 / (E h) (free ends: N_s = 0) and the unloaded zone nothing: the
+    /// bending boundary layer decays over sqrt(R h) / 1.3 ~ 0.08 m, so at 1.5 m from the
+    /// edge it is below 1e-6 (exp(-19)); the finite elements add ~1e-6 relative.
+    #[test]
+    fn pressure_acts_on_the_loaded_zones_only() {
+        let (e, h, r, p) = (2.0e11, 0.01, 1.0, 1.0e5);
+        let meridian = Meridian::new(vec![
+            Segment::line([r, 0.0], [r, 2.0]),
+            Segment::line([r, 2.0], [r, 4.0]),
+        ])
+        .unwrap();
+        let wall = Wall::isotropic(e, 0.3, h, 7850.0).unwrap();
+        let model = ShellModel::new(
+            meridian,
+            vec![wall.clone(), wall],
+            &[SegmentMesh::uniform(40), SegmentMesh::uniform(40)],
+            vec![],
+            vec![],
+        )
+        .unwrap()
+        .with_loaded_zones(vec![true, false])
+        .unwrap();
+        let d = model.static_solve(p, 0.0).unwrap();
+        let w_membrane = p * r * r / (e * h);
+        let w_at = |z: f64| {
+            let i = (0..model.mesh.n_nodes())
+                .min_by(|&a, &b| {
+                    (model.mesh.node_z[a] - z)
+                        .abs()
+                        .total_cmp(&(model.mesh.node_z[b] - z).abs())
+                })
+                .unwrap();
+            d[NODE_DOF * i + Dof::W.index()]
+        };
+        // The cylinder runs in +z: the normal (sin psi, -cos psi) = (1, 0) points outward.
+        let loaded = w_at(0.5);
+        let unloaded = w_at(3.5);
+        assert!(
+            (loaded / w_membrane - 1.0).abs() < 1e-5,
+            "loaded zone w = {loaded:e}, membrane {w_membrane:e}"
+        );
+        assert!(
+            unloaded.abs() < 1e-5 * w_membrane,
+            "unloaded zone w = {unloaded:e}"
+        );
+        assert!(model.clone().with_loaded_zones(vec![true]).is_err());
     }
 }

@@ -252,10 +252,12 @@ pub struct NonlinearSystem {
 }
 
 /// Assemble [`NonlinearSystem`] over the mesh.
+#[allow(clippy::too_many_arguments)]
 pub fn assemble_nonlinear(
     meridian: &Meridian,
     mesh: &Mesh,
     walls: &[Wall],
+    loaded_zones: &[bool],
     d: &[f64],
     pressure: f64,
     omega: f64,
@@ -280,7 +282,8 @@ pub fn assemble_nonlinear(
     for el in &mesh.elements {
         let dofs = element_dofs(el.nodes);
         let q: [f64; ELEMENT_DOF] = dofs.map(|g| d[g]);
-        let e = element_nonlinear(meridian, el, &walls[el.zone], &quad, &q, pressure, omega);
+        let p = if loaded_zones[el.zone] { pressure } else { 0.0 };
+        let e = element_nonlinear(meridian, el, &walls[el.zone], &quad, &q, p, omega);
         for (a, &ga) in dofs.iter().enumerate() {
             sys.f_int[ga] += e.f_int[a];
             sys.f_ext[ga] += e.f_ext[a];
@@ -467,6 +470,7 @@ impl ShellModel {
             &self.meridian,
             &self.mesh,
             &self.zones,
+            &self.loaded_zones,
             d,
             pressure,
             omega,
@@ -832,7 +836,11 @@ impl ShellModel {
                 h,
                 &quad,
                 &q0,
-                prestress.pressure,
+                if self.loaded_zones[el.zone] {
+                    prestress.pressure
+                } else {
+                    0.0
+                },
             );
             for (a, &ga) in dofs.iter().enumerate() {
                 for (b, &gb) in dofs.iter().enumerate() {

@@ -385,11 +385,14 @@ impl PrestressMatrices {
     }
 }
 
-/// Assemble K_sigma, K_p, K_Omega of harmonic `h` about `prestress`.
+/// Assemble K_sigma, K_p, K_Omega of harmonic `h` about `prestress` (K_p on the zones flagged
+/// in `loaded_zones` only).
+#[allow(clippy::too_many_arguments)]
 pub fn assemble_prestress(
     meridian: &Meridian,
     mesh: &Mesh,
     walls: &[Wall],
+    loaded_zones: &[bool],
     h: Harmonic,
     prestress: &Prestress,
     terms: PrestressTerms,
@@ -421,7 +424,7 @@ pub fn assemble_prestress(
                 &element_initial_stress(meridian, el, h, &quad, res),
             );
         }
-        if terms.load_stiffness {
+        if terms.load_stiffness && loaded_zones[el.zone] {
             add(
                 &mut out.k_p,
                 &element_load_stiffness(meridian, el, h, prestress.pressure, &quad),
