@@ -15,8 +15,9 @@ use pyo3::types::PyDict;
 use crate::eigen::{self, EigenOptions, Method};
 use crate::error::CoreError;
 use crate::shell::{
-    BoundaryCondition, Component, Dof, DofRef, ElementOptions, Family, Harmonic, LinearConstraint,
-    MassMoments, Meridian, Mesh, NewtonOptions, Ply, Segment, SegmentMesh, ShellModel, Wall,
+    BoundaryCondition, Component, Dof, DofRef, ElementOptions, Family, Harmonic, HarmonicOverride,
+    LinearConstraint, MassMoments, Meridian, Mesh, NewtonOptions, Ply, Segment, SegmentMesh,
+    ShellModel, Wall,
 };
 
 pyo3::create_exception!(
@@ -150,8 +151,9 @@ fn check_wall(
         .map_err(to_pyerr)
 }
 
-/// A meridian segment from the Python side: ("line", [r0, z0, r1, z1]) or
-/// ("arc", [r0, z0, r1, z1, rc, zc, ccw]).
+/// A meridian segment from the Python side: ("line", [r0, z0, r1, z1]),
+/// ("arc", [r0, z0, r1, z1, rc, zc, ccw]) or ("spline", [psi_start, psi_end, r0, z0, r1, z1,
+/// ...]) (the end tangent angles, NaN for a free end, then at least two points).
 fn segment(i: usize, kind: &str, v: &[f64]) -> Result<Segment, CoreError> {
     let bad = |reason: String| CoreError::InvalidGeometry { segment: i, reason };
     match (kind, v.len()) {
@@ -162,9 +164,20 @@ fn segment(i: usize, kind: &str, v: &[f64]) -> Result<Segment, CoreError> {
             [v[4], v[5]],
             v[6] != 0.0,
         )),
+        ("spline", n) if n >= 2 && n % 2 == 0 => {
+            let angle = |a: f64| if a.is_nan() { None } else { Some(a) };
+            Ok(Segment::spline_with_angles(
+                v[2..].chunks_exact(2).map(|p| [p[0], p[1]]).collect(),
+                angle(v[0]),
+                angle(v[1]),
+            ))
+        }
         ("line" | "arc", n) => Err(bad(format!("{kind} given {n} numbers"))),
+        ("spline", n) => Err(bad(format!(
+            "spline given {n} numbers (two end angles, then r, z pairs)"
+        ))),
         _ => Err(bad(format!(
-            "unknown segment kind {kind:?} (use line or arc)"
+            "unknown segment kind {kind:?} (use line, arc or spline)"
         ))),
     }
 }
@@ -186,12 +199,41 @@ struct ShellSpec {
     segments: Vec<(String, Vec<f64>)>,
     walls: Vec<WallParts>,
     mesh: Vec<(usize, f64)>,
-    bcs: Vec<(usize, Vec<String>)>,
+    bcs: Vec<BcSpec>,
     constraints: Vec<ConstraintSpec>,
     gauss_points: usize,
     rotary_inertia: bool,
     /// One flag per zone: does the pressure act on it (None: all)?
     loaded_zones: Option<Vec<bool>>,
+    /// (n, bcs, constraints) replacing `bcs` and `constraints` for harmonic n.
+    overrides: Vec<OverrideSpec>,
+}
+
+type BcSpec = (usize, Vec<String>);
+type OverrideSpec = (u32, Vec<BcSpec>, Vec<ConstraintSpec>);
+
+fn boundary_conditions(bcs: &[BcSpec]) -> Result<Vec<BoundaryCondition>, CoreError> {
+    bcs.iter()
+        .map(|(node, names)| {
+            let names: Vec<&str> = names.iter().map(String::as_str).collect();
+            BoundaryCondition::new(*node, &names)
+        })
+        .collect()
+}
+
+fn linear_constraints(constraints: &[ConstraintSpec]) -> Result<Vec<LinearConstraint>, CoreError> {
+    constraints
+        .iter()
+        .map(|(node, dof, masters)| {
+            Ok(LinearConstraint {
+                slave: DofRef::new(*node, Dof::from_name(dof)?),
+                masters: masters
+                    .iter()
+                    .map(|(n, d, c)| Ok((DofRef::new(*n, Dof::from_name(d)?), *c)))
+                    .collect::<Result<Vec<_>, CoreError>>()?,
+            })
+        })
+        .collect()
 }
 
 impl ShellSpec {
@@ -213,24 +255,16 @@ impl ShellSpec {
             .iter()
             .map(|&(n, g)| SegmentMesh::graded(n, g))
             .collect();
-        let bcs = self
-            .bcs
+        let bcs = boundary_conditions(&self.bcs)?;
+        let constraints = linear_constraints(&self.constraints)?;
+        let overrides = self
+            .overrides
             .iter()
-            .map(|(node, names)| {
-                let names: Vec<&str> = names.iter().map(String::as_str).collect();
-                BoundaryCondition::new(*node, &names)
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let constraints = self
-            .constraints
-            .iter()
-            .map(|(node, dof, masters)| {
-                Ok(LinearConstraint {
-                    slave: DofRef::new(*node, Dof::from_name(dof)?),
-                    masters: masters
-                        .iter()
-                        .map(|(n, d, c)| Ok((DofRef::new(*n, Dof::from_name(d)?), *c)))
-                        .collect::<Result<Vec<_>, CoreError>>()?,
+            .map(|(n, b, c)| {
+                Ok(HarmonicOverride {
+                    n: *n,
+                    bcs: boundary_conditions(b)?,
+                    constraints: linear_constraints(c)?,
                 })
             })
             .collect::<Result<Vec<_>, CoreError>>()?;
@@ -240,6 +274,7 @@ impl ShellSpec {
                 rotary_inertia: self.rotary_inertia,
             },
         )?;
+        let model = model.with_harmonic_overrides(overrides)?;
         match self.loaded_zones {
             Some(flags) => model.with_loaded_zones(flags),
             None => Ok(model),
@@ -328,7 +363,7 @@ struct HarmonicModes {
 #[pyo3(signature = (segments, walls, mesh, bcs, constraints, harmonics, families, k,
                     gauss_points=8, rotary_inertia=false, keep_shapes=true, solver="auto",
                     pressure=0.0, omega=0.0, equilibrium="linear", increments=10,
-                    loaded_zones=None))]
+                    loaded_zones=None, harmonic_overrides=Vec::new()))]
 #[allow(clippy::too_many_arguments)]
 fn shell_modes<'py>(
     py: Python<'py>,
@@ -349,6 +384,7 @@ fn shell_modes<'py>(
     equilibrium: &str,
     increments: usize,
     loaded_zones: Option<Vec<bool>>,
+    harmonic_overrides: Vec<OverrideSpec>,
 ) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
     let nonlinear = match equilibrium {
         "linear" => false,
@@ -397,6 +433,7 @@ fn shell_modes<'py>(
         gauss_points,
         rotary_inertia,
         loaded_zones,
+        overrides: harmonic_overrides,
     };
     let (model, prestress, history, results) = detached(py, "shell_modes", move || {
         let model = spec.build()?;
@@ -510,7 +547,7 @@ type MatricesOut<'py> = (
 /// with the full dof index of each reduced dof (slave dof are folded into their masters).
 #[pyfunction]
 #[pyo3(signature = (segments, walls, mesh, bcs, constraints, n, family, gauss_points=8,
-                    rotary_inertia=false))]
+                    rotary_inertia=false, harmonic_overrides=Vec::new()))]
 #[allow(clippy::too_many_arguments)]
 fn shell_matrices<'py>(
     py: Python<'py>,
@@ -523,6 +560,7 @@ fn shell_matrices<'py>(
     family: &str,
     gauss_points: usize,
     rotary_inertia: bool,
+    harmonic_overrides: Vec<OverrideSpec>,
 ) -> PyResult<MatricesOut<'py>> {
     let family = parse_family(family)?;
     let spec = ShellSpec {
@@ -534,6 +572,7 @@ fn shell_matrices<'py>(
         gauss_points,
         rotary_inertia,
         loaded_zones: None,
+        overrides: harmonic_overrides,
     };
     let (k, m, free) = detached(py, "shell_matrices", move || {
         let model = spec.build()?;

@@ -52,6 +52,7 @@ def shell_modes(
     equilibrium: str = "linear",
     increments: int = 10,
     loaded_zones: list[bool] | None = None,
+    harmonic_overrides: list[tuple[int, list[tuple[int, list[str]]], list[object]]] = ...,
 ) -> tuple[Nodes, list[dict[str, object]]]:
     """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""
 
@@ -65,5 +66,6 @@ def shell_matrices(
     family: str,
     gauss_points: int = 8,
     rotary_inertia: bool = False,
+    harmonic_overrides: list[tuple[int, list[tuple[int, list[str]]], list[object]]] = ...,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[int]]:
     """Reduced stiffness and mass matrices of one harmonic, and the full dof of each row."""

@@ -356,6 +356,10 @@ class ShellModel:
     rotary_inertia : include the I1, I2 terms in the mass matrix.
     loaded_zones : one flag per segment: does the pressure of :meth:`modes` act on it? Default:
         every segment (a tire's wheel plate is not loaded: the rim closes the cavity).
+    bcs_by_harmonic, constraints_by_harmonic : ``{n: bcs}`` and ``{n: constraints}`` that
+        replace ``bcs`` and ``constraints`` for harmonic ``n`` (both families; the n = 0
+        static equilibrium uses the n = 0 ones): a rigid wheel free to translate in its plane
+        is held for every n but n = 1.
     """
 
     segments: Sequence[Segment]
@@ -367,6 +371,8 @@ class ShellModel:
     rotary_inertia: bool = False
     element_size: float | None = None
     loaded_zones: Sequence[bool] | None = None
+    bcs_by_harmonic: Mapping[int, Mapping[Any, str | Sequence[str]]] = field(default_factory=dict)
+    constraints_by_harmonic: Mapping[int, Sequence[Constraint]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         segs = tuple(self.segments)
@@ -397,21 +403,29 @@ class ShellModel:
         object.__setattr__(self, "_mesh", self._mesh_spec())
         nodes = _core.shell_mesh([s._spec() for s in segs], self._mesh)  # type: ignore[attr-defined]
         object.__setattr__(self, "_nodes", nodes)
-        for node, spec in dict(self.bcs).items():
-            names = [spec] if isinstance(spec, str) else list(spec)
-            for name in names:
-                if name not in BC_NAMES and name not in DOF_NAMES:
-                    raise ValueError(
-                        f"bcs[{node!r}]: unknown condition {name!r}; use one of "
-                        f"{BC_NAMES} or dof names {DOF_NAMES}"
-                    )
-            _node_index(node, self.n_nodes)
+        self._check_bcs("bcs", self.bcs)
+        for n, bcs in dict(self.bcs_by_harmonic).items():
+            check.harmonic("bcs_by_harmonic key", n)
+            self._check_bcs(f"bcs_by_harmonic[{n}]", bcs)
+        for n in dict(self.constraints_by_harmonic):
+            check.harmonic("constraints_by_harmonic key", n)
         if (
             isinstance(self.gauss_points, bool)
             or not isinstance(self.gauss_points, int)
             or not (1 <= self.gauss_points <= 32)
         ):
             raise ValueError(f"gauss_points = {self.gauss_points!r} must be an integer in 1..32")
+
+    def _check_bcs(self, where: str, bcs: Mapping[Any, str | Sequence[str]]) -> None:
+        for node, spec in dict(bcs).items():
+            names = [spec] if isinstance(spec, str) else list(spec)
+            for name in names:
+                if name not in BC_NAMES and name not in DOF_NAMES:
+                    raise ValueError(
+                        f"{where}[{node!r}]: unknown condition {name!r}; use one of "
+                        f"{BC_NAMES} or dof names {DOF_NAMES}"
+                    )
+            _node_index(node, self.n_nodes)
 
     def _mesh_spec(self) -> list[tuple[int, float]]:
         nseg = len(self.segments)
@@ -442,12 +456,27 @@ class ShellModel:
         d = self._nodes  # type: ignore[attr-defined]
         return {k: (list(v) if k == "kinks" else np.array(v)) for k, v in d.items()}
 
-    def _bc_spec(self) -> list[tuple[int, list[str]]]:
+    def _bc_spec(self, bcs: Mapping[Any, str | Sequence[str]] | None = None) -> list[Any]:
         out = []
-        for node, spec in dict(self.bcs).items():
+        for node, spec in dict(self.bcs if bcs is None else bcs).items():
             names = [spec] if isinstance(spec, str) else list(spec)
             out.append((_node_index(node, self.n_nodes), names))
         return out
+
+    @staticmethod
+    def _constraint_spec(constraints: Sequence[Constraint]) -> list[Any]:
+        return [(c.slave[0], c.slave[1], [tuple(m) for m in c.masters]) for c in constraints]
+
+    def _override_spec(self) -> list[Any]:
+        by_n_bcs, by_n_cons = dict(self.bcs_by_harmonic), dict(self.constraints_by_harmonic)
+        return [
+            (
+                int(n),
+                self._bc_spec(by_n_bcs.get(n, self.bcs)),
+                self._constraint_spec(by_n_cons.get(n, self.constraints)),
+            )
+            for n in sorted(set(by_n_bcs) | set(by_n_cons))
+        ]
 
     def _core_spec(self) -> tuple[Any, ...]:
         return (
@@ -455,7 +484,7 @@ class ShellModel:
             [w._spec() for w in self.walls],  # type: ignore[union-attr]
             self._mesh,  # type: ignore[attr-defined]
             self._bc_spec(),
-            [(c.slave[0], c.slave[1], [tuple(m) for m in c.masters]) for c in self.constraints],
+            self._constraint_spec(self.constraints),
         )
 
     def matrices(self, n: int, family: str = "cos") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -471,6 +500,7 @@ class ShellModel:
             family,
             gauss_points=self.gauss_points,
             rotary_inertia=self.rotary_inertia,
+            harmonic_overrides=self._override_spec(),
         )
         return k, m, np.array(free)
 
@@ -541,6 +571,7 @@ class ShellModel:
             equilibrium=equilibrium,
             increments=increments,
             loaded_zones=None if self.loaded_zones is None else list(self.loaded_zones),
+            harmonic_overrides=self._override_spec(),
         )
         nn = len(nodes["s"])
         per_gauss = {

@@ -37,6 +37,6 @@ pub use element::{ElementOptions, Family, Harmonic};
 pub use geometry::{Meridian, MeridianPoint, Segment};
 pub use laminate::{MassMoments, Ply, Wall};
 pub use mesh::{Kink, Mesh, SegmentMesh};
-pub use model::{Component, ModeLabel, Modes, ShellModel};
+pub use model::{Component, HarmonicOverride, ModeLabel, Modes, ShellModel};
 pub use nonlinear::{Equilibrium, IncrementRecord, NewtonOptions, Scheme};
 pub use prestress::{Prestress, PrestressMatrices, PrestressTerms, StressResultants};

@@ -35,6 +35,18 @@ pub struct ShellModel {
     /// Per zone: does the pressure act on it? All true by default; a tire's wheel plate is not
     /// loaded by the inflation pressure (the cavity is closed by the rim).
     pub loaded_zones: Vec<bool>,
+    /// Boundary conditions and constraints that replace `bcs` and `constraints` for one
+    /// harmonic (both families): a rigid wheel free to translate in its plane is held for every
+    /// n except n = 1, where a rigid translation exists.
+    pub harmonic_overrides: Vec<HarmonicOverride>,
+}
+
+/// Boundary conditions and constraints of one harmonic ([`ShellModel::harmonic_overrides`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HarmonicOverride {
+    pub n: u32,
+    pub bcs: Vec<BoundaryCondition>,
+    pub constraints: Vec<LinearConstraint>,
 }
 
 /// The displacement component a mode is dominated by.
@@ -101,6 +113,40 @@ pub fn half_waves(values: &[f64]) -> usize {
     count
 }
 
+/// Every boundary condition and constraint names a node of the mesh (nodes 0..nn).
+fn check_nodes(
+    nn: usize,
+    bcs: &[BoundaryCondition],
+    constraints: &[LinearConstraint],
+) -> Result<(), CoreError> {
+    for bc in bcs {
+        if bc.node >= nn {
+            return Err(CoreError::InvalidConstraint {
+                reason: format!(
+                    "boundary condition on node {}, but the mesh has nodes 0..{}",
+                    bc.node,
+                    nn - 1
+                ),
+            });
+        }
+    }
+    for c in constraints {
+        for d in std::iter::once(&c.slave).chain(c.masters.iter().map(|(d, _)| d)) {
+            if d.node >= nn {
+                return Err(CoreError::InvalidConstraint {
+                    reason: format!(
+                        "constraint on dof {} of node {}, but the mesh has nodes 0..{}",
+                        d.dof.name(),
+                        d.node,
+                        nn - 1
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 impl ShellModel {
     /// Build and validate a model.
     ///
@@ -122,32 +168,7 @@ impl ShellModel {
             });
         }
         let mesh = Mesh::new(&meridian, mesh_spec)?;
-        let nn = mesh.n_nodes();
-        for bc in &bcs {
-            if bc.node >= nn {
-                return Err(CoreError::InvalidConstraint {
-                    reason: format!(
-                        "boundary condition on node {}, but the mesh has nodes 0..{}",
-                        bc.node,
-                        nn - 1
-                    ),
-                });
-            }
-        }
-        for c in &constraints {
-            for d in std::iter::once(&c.slave).chain(c.masters.iter().map(|(d, _)| d)) {
-                if d.node >= nn {
-                    return Err(CoreError::InvalidConstraint {
-                        reason: format!(
-                            "constraint on dof {} of node {}, but the mesh has nodes 0..{}",
-                            d.dof.name(),
-                            d.node,
-                            nn - 1
-                        ),
-                    });
-                }
-            }
-        }
+        check_nodes(mesh.n_nodes(), &bcs, &constraints)?;
         let loaded_zones = vec![true; zones.len()];
         Ok(Self {
             meridian,
@@ -157,7 +178,26 @@ impl ShellModel {
             constraints,
             options: ElementOptions::default(),
             loaded_zones,
+            harmonic_overrides: Vec::new(),
         })
+    }
+
+    /// Replace the boundary conditions and constraints of some harmonics (validated; at most
+    /// one override per n).
+    pub fn with_harmonic_overrides(
+        mut self,
+        overrides: Vec<HarmonicOverride>,
+    ) -> Result<Self, CoreError> {
+        for (i, o) in overrides.iter().enumerate() {
+            check_nodes(self.mesh.n_nodes(), &o.bcs, &o.constraints)?;
+            if overrides[..i].iter().any(|p| p.n == o.n) {
+                return Err(CoreError::InvalidConstraint {
+                    reason: format!("two boundary-condition overrides for harmonic n = {}", o.n),
+                });
+            }
+        }
+        self.harmonic_overrides = overrides;
+        Ok(self)
     }
 
     /// Say which zones the pressure acts on (one flag per zone; default all).
@@ -269,8 +309,12 @@ impl ShellModel {
     /// The elimination for harmonic `h`: boundary conditions, the dof the family lacks, axis
     /// regularity and the user constraints.
     pub fn reduction(&self, h: Harmonic) -> Result<Reduction, CoreError> {
+        let (bcs, constraints) = match self.harmonic_overrides.iter().find(|o| o.n == h.n) {
+            Some(o) => (&o.bcs, &o.constraints),
+            None => (&self.bcs, &self.constraints),
+        };
         let mut fixed = Vec::new();
-        for bc in &self.bcs {
+        for bc in bcs {
             fixed.extend(bc.dofs.iter().map(|d| NODE_DOF * bc.node + d.index()));
         }
         let active = h.family.active_dofs(h.n);
@@ -284,7 +328,7 @@ impl ShellModel {
         let (reg_fixed, mut cons) = self.regularity(h);
         fixed.extend(reg_fixed);
         cons.extend(self.kink_constraints());
-        for c in &self.constraints {
+        for c in constraints {
             cons.push((
                 c.slave.global(),
                 c.masters.iter().map(|(d, v)| (d.global(), *v)).collect(),
