@@ -450,3 +450,119 @@ def test_nonlinear_equilibrium_from_python():
         band.modes(n=1, pressure=1e12, equilibrium="nonlinear", increments=1)
     with pytest.raises(ValueError, match="equilibrium = 'exact' must be one of"):
         band.modes(n=1, pressure=1e5, equilibrium="exact")
+
+
+def _torus_section(points=None, elements=40, angles=(None, None)):
+    # The outer half of a torus (tube radius 0.5 m around r = 2 m), clamped at both ends: the
+    # exact Arc, or a Spline through `points` equally spaced points on it.
+    from tirefe.shell import Spline
+
+    wall = Wall.isotropic(E=2e11, nu=NU, h=0.01, rho=7800.0)
+    start, end, centre = (2.0, -0.5), (2.0, 0.5), (2.0, 0.0)
+    if points is None:
+        seg = Arc(start, end, centre=centre)
+    else:
+        a = np.linspace(-0.5 * math.pi, 0.5 * math.pi, points)
+        seg = Spline(list(zip(2.0 + 0.5 * np.cos(a), 0.5 * np.sin(a))), *angles)
+    model = ShellModel([seg], wall, elements=elements, bcs={"start": "clamped", "end": "clamped"})
+    return model.modes(n=range(4), k=5, family="cos", keep_shapes=False).frequencies_hz
+
+
+def test_spline_meridian_converges_to_the_arc_model():
+    from tirefe.shell import Spline
+
+    # Lowest 5 modes, n = 0..3, Spline vs Arc on the same mesh, the element ends at the
+    # spline's points (elements = points - 1: equally spaced points are equally spaced in arc
+    # length). Measured max relative differences 2.0e-4, 6.5e-6, 2.3e-7 for 16, 31, 61 points:
+    # a factor ~30 per doubling. Tolerance 3x the 61-point value; each doubling must gain 10.
+    errors = {}
+    for e in (15, 30, 60):
+        errors[e] = np.max(np.abs(_torus_section(e + 1, e) / _torus_section(None, e) - 1))
+    assert errors[60] < 7e-7, errors
+    assert errors[15] / errors[30] > 10 and errors[30] / errors[60] > 10, errors
+    # Clamping the end tangents to the arc's (psi = 0 and pi) changes nothing measurable.
+    clamped = _torus_section(61, 60, (0.0, math.pi)) / _torus_section(None, 60) - 1
+    assert np.max(np.abs(clamped)) < 7e-7
+    # Element ends not at the spline's points: d(1/R1)/ds jumps (by O(h)) inside elements and
+    # the Gauss rule loses its order: a floor near 1e-5 (measured 7.9e-6 with 60 points on 40
+    # elements, 1.1e-5 with 30, 2.2e-5 with 120). Tolerance 3x the 60-point value.
+    assert np.max(np.abs(_torus_section(60, 40) / _torus_section(None, 40) - 1)) < 2.5e-5
+    # The spline's arc length is the Rust meridian's (the mesh's last node).
+    a = np.linspace(0.0, 0.5 * math.pi, 20)
+    sp = Spline(list(zip(1.0 + np.cos(a), np.sin(a))))
+    assert sp.length() == pytest.approx(0.5 * math.pi, rel=1e-6)
+    wall = Wall.isotropic(E=2e11, nu=NU, h=0.01, rho=7800.0)
+    model = ShellModel([sp], wall, elements=7)
+    assert model.nodes["s"][-1] == sp.length()
+
+
+def test_spline_joins_a_line_without_a_kink_when_its_end_angle_is_given():
+    from tirefe.shell import Spline
+
+    wall = Wall.isotropic(E=2e11, nu=NU, h=0.01, rho=7800.0)
+    a = np.linspace(0.0, 0.5 * math.pi, 15)
+    pts = list(zip(0.5 + 0.5 * np.cos(a), 1.0 + 0.5 * np.sin(a)))
+    line = Line((1.0, 0.0), (1.0, 1.0))
+    smooth = ShellModel([line, Spline(pts, start_angle=0.5 * math.pi)], wall, elements=4)
+    assert all(angle == 0.0 for *_, angle in smooth.nodes["kinks"])
+    # Free ends: the spline's end tangent is off by O(h^3), recorded as a tiny kink.
+    free = ShellModel([line, Spline(pts)], wall, elements=4)
+    angles = [angle for *_, angle in free.nodes["kinks"]]
+    assert len(angles) == 1 and 0 < abs(angles[0]) < 1e-3, angles
+
+
+@pytest.mark.parametrize(
+    "points, words",
+    [
+        ([(1.0, 0.0)], "at least 2 points"),
+        ([(1.0, 0.0), (1.0, math.nan), (1.0, 2.0)], r"Spline.points\[1\]\[1\] \(z\)"),
+        ([(1.0, 0.0), (1.0, 1.0), (1.0, 1.0), (1.0, 2.0)], "points 1 and 2 coincide"),
+        ([(1.0, 0.0), (2.0, 1.0), (1.5, 1.5), (1.0, 1.0), (2.0, 0.0)], "crosses itself"),
+        ([(0.5, 0.0), (0.01, 0.5), (0.5, 1.0), (0.5, 1.5)], "crosses the axis"),
+        ([(1.0, 0.0), (2.0,)], "must be a point"),
+    ],
+)
+def test_bad_splines_are_rejected(points, words):
+    from tirefe.shell import Spline
+
+    with pytest.raises(ValueError, match=words):
+        Spline(points)
+
+
+def test_spline_must_join_its_neighbours():
+    from tirefe.shell import Spline
+
+    wall = Wall.isotropic(E=2e11, nu=NU, h=0.01, rho=7800.0)
+    with pytest.raises(ValueError, match="does not join"):
+        ShellModel(
+            [Line((1.0, 0.0), (1.0, 1.0)), Spline([(1.0, 1.1), (1.2, 1.5), (1.0, 2.0)])], wall
+        )
+    with pytest.raises(ValueError, match=r"Spline\.start_angle"):
+        Spline([(1.0, 0.0), (1.0, 1.0)], start_angle=math.inf)
+
+
+def test_free_spline_shell_keeps_its_rigid_body_modes():
+    # A free shell whose meridian is a Spline through points of an ellipse (semi-axes 0.3 m in
+    # r, 0.6 m in z, around r = 1 m): d(1/R1)/ds is O(1) here, and a rigid translation or tilt
+    # is strain-free only if the spline's r, z, psi, 1/R1 and d(1/R1)/ds are consistent. The
+    # points are equally spaced in arc length (interpolated from a fine trapezoid sum: the knots
+    # then sit at element ends well within the Gauss points' distance from them), one element
+    # per interval. Measured rigid/elastic frequency ratios 3.4e-3, 8.8e-4, 2.3e-4 for 16, 31,
+    # 61 points (the cubic elements on the spline's C2 geometry: h^2); without the d(1/R1)/ds
+    # terms they stay at 2.6e-2. Tolerance 3x the 61-point value; each doubling gains >= 3.
+    from tirefe.shell import Spline
+
+    wall = Wall.isotropic(E=2e11, nu=NU, h=0.02, rho=7850.0)
+    fine = np.linspace(-0.4 * math.pi, 0.4 * math.pi, 20001)
+    speed = np.hypot(0.3 * np.sin(fine), 0.6 * np.cos(fine))
+    arc = np.concatenate([[0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * np.diff(fine))])
+    ratios = []
+    for m in (16, 31, 61):
+        a = np.interp(np.linspace(0.0, arc[-1], m), arc, fine)
+        sp = Spline(list(zip(1.0 + 0.3 * np.cos(a), 0.6 * np.sin(a))))
+        res = ShellModel([sp], wall, elements=m - 1).modes(n=[0, 1], k=3, keep_shapes=False)
+        f = res.frequencies_hz
+        n0, n1 = res.row(0, "cos"), res.row(1, "cos")
+        ratios.append(max(f[n0, 0] / f[n0, 1], *(f[n1, :2] / f[n1, 2])))
+    assert ratios[2] < 7e-4, ratios
+    assert ratios[0] / ratios[1] > 3 and ratios[1] / ratios[2] > 3, ratios

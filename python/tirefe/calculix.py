@@ -148,6 +148,10 @@ def isotropic_material(wall: Wall, rtol: float = 1e-8) -> IsotropicMaterial:
 def _segment_eval(seg: Line | Arc, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Exact r, z, psi at fractions ``t`` (0..1) of the arc length of one segment."""
     t = np.asarray(t, float)
+    if not isinstance(seg, (Line, Arc)):
+        raise ValueError(
+            f"the CalculiX harness meshes Line and Arc segments only, not {type(seg).__name__}"
+        )
     if isinstance(seg, Line):
         (r0, z0), (r1, z1) = seg.start, seg.end
         psi = math.atan2(z1 - z0, r1 - r0)

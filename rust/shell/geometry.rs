@@ -1,5 +1,6 @@
-//! The meridian of a shell of revolution: a chain of analytic segments (straight lines and
-//! circular arcs) in the (r, z) half-plane, evaluated exactly at any arc length s.
+//! The meridian of a shell of revolution: a chain of segments (straight lines, circular arcs
+//! and cubic splines through given points) in the (r, z) half-plane, evaluated at any arc
+//! length s (exactly for lines and arcs, to round-off for splines).
 //!
 //! Conventions (those of `docs/shell-theory.md`): psi is the angle of the tangent to the radial
 //! direction, dr/ds = cos psi, dz/ds = sin psi; 1/R1 = dpsi/ds (positive when the meridian turns
@@ -9,9 +10,25 @@
 //! cylinder running in +z it points outward (+r).
 //!
 //! Segments must join with a continuous tangent. Kinks (a slope jump between segments) are
-//! rejected in this version with [`CoreError::InvalidGeometry`]; they need a rotation of the
-//! dof at the joint and come later.
+//! recorded as kinks (see [`Meridian::new`]).
+//!
+//! Spline segments ([`Segment::Spline`]): the parametric cubic spline r(t), z(t) through the
+//! points P_0 .. P_{m-1} (m >= 2), with t the cumulative chord length (t_0 = 0,
+//! t_{k+1} = t_k + |P_{k+1} - P_k|). End conditions: an end with a given tangent angle psi_e is
+//! clamped, (r', z') = (cos psi_e, sin psi_e) there; a free end is not-a-knot (r''' and z'''
+//! continuous at the second and second-last points; with 3 points and two free ends, the
+//! parabola through them; with 2 points, r'' = z'' = 0 at a free end), so two points give a
+//! straight line and collinear points a straight line exactly. (Natural ends, r'' = 0, would
+//! force 1/R1 = 0 at the ends: an O(1) curvature error there.) The curve is
+//! C2: psi and 1/R1 are continuous along it, d(1/R1)/ds jumps at the interior points. The
+//! arc length s(t) is the integral of |x'(t)|, by composite 16-point Gauss-Legendre per interval,
+//! refined until converged to round-off; a point at given s is found by Newton's method on s(t)
+//! inside its interval (to round-off). Then psi = atan2(z', r') (continuous along the meridian),
+//! 1/R1 = (r' z'' - z' r'')/|x'|^3 and d(1/R1)/ds = (d(1/R1)/dt)/|x'| from the cubic's
+//! derivatives. Through points sampled on a smooth curve with spacing h, position and psi
+//! converge as h^4 and h^3, 1/R1 as h^2 (the tests measure this).
 
+use super::quadrature::GaussLegendre;
 use crate::error::CoreError;
 use std::f64::consts::PI;
 
@@ -25,8 +42,8 @@ pub const RADIUS_TOLERANCE: f64 = 1e-9;
 /// Angle (rad) between tangents at a joint above which the joint is a kink.
 pub const KINK_TOLERANCE: f64 = 1e-8;
 
-/// One analytic piece of the meridian.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One piece of the meridian.
+#[derive(Debug, Clone, PartialEq)]
 pub enum Segment {
     /// Straight line from `start` to `end`.
     Line { start: Point, end: Point },
@@ -37,6 +54,13 @@ pub enum Segment {
         end: Point,
         centre: Point,
         ccw: bool,
+    },
+    /// The cubic spline through `points` (at least two), parametrised by cumulative chord
+    /// length, with optional tangent angles psi at its two ends (see the module documentation).
+    Spline {
+        points: Vec<Point>,
+        start_angle: Option<f64>,
+        end_angle: Option<f64>,
     },
 }
 
@@ -53,6 +77,30 @@ impl Segment {
             end,
             centre,
             ccw,
+        }
+    }
+
+    /// A cubic spline through `points` with free (not-a-knot) ends (validated by
+    /// [`Meridian::new`]).
+    pub fn spline(points: Vec<Point>) -> Self {
+        Segment::Spline {
+            points,
+            start_angle: None,
+            end_angle: None,
+        }
+    }
+
+    /// A cubic spline through `points` with the tangent angle psi (rad, to the radial
+    /// direction) given at either end (`None`: free).
+    pub fn spline_with_angles(
+        points: Vec<Point>,
+        start_angle: Option<f64>,
+        end_angle: Option<f64>,
+    ) -> Self {
+        Segment::Spline {
+            points,
+            start_angle,
+            end_angle,
         }
     }
 
@@ -92,17 +140,19 @@ impl Segment {
         Ok(Segment::arc(start, end, centre, ccw))
     }
 
-    /// First point.
+    /// First point (NaN for a spline without points).
     pub fn start(&self) -> Point {
-        match *self {
-            Segment::Line { start, .. } | Segment::Arc { start, .. } => start,
+        match self {
+            Segment::Line { start, .. } | Segment::Arc { start, .. } => *start,
+            Segment::Spline { points, .. } => points.first().copied().unwrap_or([f64::NAN; 2]),
         }
     }
 
-    /// Last point.
+    /// Last point (NaN for a spline without points).
     pub fn end(&self) -> Point {
-        match *self {
-            Segment::Line { end, .. } | Segment::Arc { end, .. } => end,
+        match self {
+            Segment::Line { end, .. } | Segment::Arc { end, .. } => *end,
+            Segment::Spline { points, .. } => points.last().copied().unwrap_or([f64::NAN; 2]),
         }
     }
 }
@@ -122,13 +172,13 @@ pub struct MeridianPoint {
     pub inv_r1: f64,
     /// Circumferential curvature 1/R2 = sin(psi)/r (its limit 1/R1 on the axis).
     pub inv_r2: f64,
-    /// d(1/R1)/ds (zero on lines and arcs).
+    /// d(1/R1)/ds (zero on lines and arcs; on splines it jumps at the interior points).
     pub d_inv_r1: f64,
     /// d(1/R2)/ds = cos(psi) (1/R1 - 1/R2)/r (Codazzi); zero on the axis.
     pub d_inv_r2: f64,
 }
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 enum Kind {
     Line {
         cos: f64,
@@ -143,15 +193,354 @@ enum Kind {
         /// psi = alpha + sense pi/2 + psi_shift (a multiple of 2 pi keeping psi continuous).
         psi_shift: f64,
     },
+    Spline(Box<SplineTable>),
 }
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct SegmentData {
     kind: Kind,
     start: Point,
     end: Point,
     s0: f64,
     length: f64,
+}
+
+/// Gauss-Legendre points of the arc-length rule of splines.
+const SPLINE_GAUSS: usize = 16;
+/// Samples per spline interval for the turning, cusp and self-intersection checks.
+const SPLINE_SAMPLES: usize = 16;
+
+/// The natural cubic spline through a segment's points, indexed by arc length.
+#[derive(Debug, Clone)]
+struct SplineTable {
+    /// Knot parameters t_k: cumulative chord length.
+    t: Vec<f64>,
+    /// Per interval k: r and z as a + b u + c u^2 + d u^3 in u = t - t_k.
+    cr: Vec<[f64; 4]>,
+    cz: Vec<[f64; 4]>,
+    /// Arc length at the knots (s[0] = 0).
+    s: Vec<f64>,
+    /// Composite Gauss-Legendre pieces per interval (the arc length converged to round-off).
+    nsub: Vec<usize>,
+    /// Tangent angle at the start of each interval, continuous along the segment and shifted
+    /// by a multiple of 2 pi to continue the previous segment.
+    psi: Vec<f64>,
+    rule: GaussLegendre,
+}
+
+/// Derivatives of a cubic a + b u + c u^2 + d u^3: (value, first, second, third).
+fn cubic(c: &[f64; 4], u: f64) -> [f64; 4] {
+    [
+        c[0] + u * (c[1] + u * (c[2] + u * c[3])),
+        c[1] + u * (2.0 * c[2] + 3.0 * c[3] * u),
+        2.0 * c[2] + 6.0 * c[3] * u,
+        6.0 * c[3],
+    ]
+}
+
+/// Coefficients per interval of the cubic spline through (t_k, y_k). An end with a given slope
+/// dy/dt is clamped; a free end is not-a-knot (third derivative continuous at the second knot)
+/// when there are enough points, else natural (y'' = 0 there; 2 points) or, for 3 points and
+/// two free ends, the quadratic through them (the not-a-knot limit).
+fn spline_coefficients(
+    t: &[f64],
+    y: &[f64],
+    start_slope: Option<f64>,
+    end_slope: Option<f64>,
+) -> Vec<[f64; 4]> {
+    let m = t.len();
+    let h: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let dd: Vec<f64> = (0..m - 1).map(|k| (y[k + 1] - y[k]) / h[k]).collect();
+    // Second derivatives M_k at the knots from a tridiagonal system (rows lo..=hi).
+    let mut mm = vec![0.0; m];
+    let (mut sub, mut diag, mut sup, mut rhs) =
+        (vec![0.0; m], vec![1.0; m], vec![0.0; m], vec![0.0; m]);
+    for k in 1..m - 1 {
+        sub[k] = h[k - 1];
+        diag[k] = 2.0 * (h[k - 1] + h[k]);
+        sup[k] = h[k];
+        rhs[k] = 6.0 * (dd[k] - dd[k - 1]);
+    }
+    let (mut lo, mut hi) = (0, m - 1);
+    let knot_start = start_slope.is_none() && (m >= 4 || (m == 3 && end_slope.is_some()));
+    let knot_end = end_slope.is_none() && (m >= 4 || (m == 3 && start_slope.is_some()));
+    if m == 3 && start_slope.is_none() && end_slope.is_none() {
+        let q = 2.0 * (dd[1] - dd[0]) / (h[0] + h[1]);
+        mm = vec![q; 3];
+        lo = 1;
+        hi = 0;
+    } else {
+        match start_slope {
+            Some(d) => {
+                diag[0] = 2.0 * h[0];
+                sup[0] = h[0];
+                rhs[0] = 6.0 * (dd[0] - d);
+            }
+            None if knot_start => {
+                // M_0 = ((h0 + h1) M_1 - h0 M_2)/h1, substituted into row 1.
+                let (a, b) = (h[0], h[1]);
+                diag[1] += a * (a + b) / b;
+                sup[1] -= a * a / b;
+                lo = 1;
+            }
+            None => {} // natural: row 0 is M_0 = 0
+        }
+        match end_slope {
+            Some(d) => {
+                let a = h[m - 2];
+                sub[m - 1] = a;
+                diag[m - 1] = 2.0 * a;
+                rhs[m - 1] = 6.0 * (d - dd[m - 2]);
+            }
+            None if knot_end => {
+                // M_{m-1} = ((a + b) M_{m-2} - b M_{m-3})/a, substituted into row m - 2.
+                let (a, b) = (h[m - 3], h[m - 2]);
+                diag[m - 2] += b * (a + b) / a;
+                sub[m - 2] -= b * b / a;
+                hi = m - 2;
+            }
+            None => {}
+        }
+    }
+    if lo <= hi {
+        // Thomas algorithm on rows lo..=hi.
+        for k in lo + 1..=hi {
+            let f = sub[k] / diag[k - 1];
+            diag[k] -= f * sup[k - 1];
+            rhs[k] -= f * rhs[k - 1];
+        }
+        mm[hi] = rhs[hi] / diag[hi];
+        for k in (lo..hi).rev() {
+            mm[k] = (rhs[k] - sup[k] * mm[k + 1]) / diag[k];
+        }
+        if knot_start {
+            mm[0] = ((h[0] + h[1]) * mm[1] - h[0] * mm[2]) / h[1];
+        }
+        if knot_end {
+            let (a, b) = (h[m - 3], h[m - 2]);
+            mm[m - 1] = ((a + b) * mm[m - 2] - b * mm[m - 3]) / a;
+        }
+    }
+    (0..m - 1)
+        .map(|k| {
+            let hk = h[k];
+            [
+                y[k],
+                dd[k] - hk * (2.0 * mm[k] + mm[k + 1]) / 6.0,
+                0.5 * mm[k],
+                (mm[k + 1] - mm[k]) / (6.0 * hk),
+            ]
+        })
+        .collect()
+}
+
+/// Signed angle from direction a to direction b, in (-pi, pi].
+fn turn(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1])
+}
+
+impl SplineTable {
+    /// Build and check the spline through `points` (already finite, at least two, no
+    /// coincident neighbours). `prev_psi`: the previous segment's end tangent angle.
+    fn new(
+        points: &[Point],
+        angles: [Option<f64>; 2],
+        prev_psi: Option<f64>,
+        bad: impl Fn(String) -> CoreError,
+    ) -> Result<Self, CoreError> {
+        let m = points.len();
+        let mut t = Vec::with_capacity(m);
+        t.push(0.0);
+        for w in points.windows(2) {
+            let last = *t.last().expect("non-empty");
+            t.push(last + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
+        }
+        let r: Vec<f64> = points.iter().map(|p| p[0]).collect();
+        let z: Vec<f64> = points.iter().map(|p| p[1]).collect();
+        let mut table = SplineTable {
+            cr: spline_coefficients(&t, &r, angles[0].map(f64::cos), angles[1].map(f64::cos)),
+            cz: spline_coefficients(&t, &z, angles[0].map(f64::sin), angles[1].map(f64::sin)),
+            t,
+            s: vec![0.0],
+            nsub: Vec::with_capacity(m - 1),
+            psi: Vec::with_capacity(m - 1),
+            rule: GaussLegendre::new(SPLINE_GAUSS).expect("16 <= MAX_POINTS"),
+        };
+        // Arc length per interval: composite Gauss-Legendre, doubled until two successive
+        // refinements agree to round-off.
+        for k in 0..m - 1 {
+            let h = table.h(k);
+            let mut nsub = 1;
+            let mut len = table.partial_length(k, h, nsub);
+            loop {
+                let finer = table.partial_length(k, h, 2 * nsub);
+                let converged = (finer - len).abs() <= 1e-15 * finer;
+                nsub *= 2;
+                len = finer;
+                if converged || nsub >= 256 {
+                    break;
+                }
+            }
+            table.nsub.push(nsub);
+            let last = *table.s.last().expect("non-empty");
+            table.s.push(last + len);
+        }
+        // Tangent angles, cusps and the turning within an interval.
+        let mut psi = None::<f64>;
+        for k in 0..m - 1 {
+            let h = table.h(k);
+            let d0 = table.tangent(k, 0.0);
+            let a0 = d0[1].atan2(d0[0]);
+            let reference = match psi.or(prev_psi) {
+                Some(p) => a0 + ((p - a0) / (2.0 * PI)).round() * 2.0 * PI,
+                None => a0,
+            };
+            let mut total = 0.0_f64;
+            let mut prev = d0;
+            for j in 0..=SPLINE_SAMPLES {
+                let u = h * j as f64 / SPLINE_SAMPLES as f64;
+                let d = table.tangent(k, u);
+                let speed = d[0].hypot(d[1]);
+                if speed.is_nan() || speed <= 1e-6 {
+                    return Err(bad(format!(
+                        "the spline has a cusp (zero tangent) between points {k} and {}",
+                        k + 1
+                    )));
+                }
+                total += turn(prev, d);
+                prev = d;
+                if total.abs() > 0.9 * PI {
+                    return Err(bad(format!(
+                        "the spline turns by more than 0.9 pi between points {k} and {}: add \
+                         points to resolve the curve",
+                        k + 1
+                    )));
+                }
+            }
+            table.psi.push(reference);
+            psi = Some(reference + total);
+        }
+        Ok(table)
+    }
+
+    fn h(&self, k: usize) -> f64 {
+        self.t[k + 1] - self.t[k]
+    }
+
+    fn tangent(&self, k: usize, u: f64) -> [f64; 2] {
+        [cubic(&self.cr[k], u)[1], cubic(&self.cz[k], u)[1]]
+    }
+
+    fn speed(&self, k: usize, u: f64) -> f64 {
+        let d = self.tangent(k, u);
+        d[0].hypot(d[1])
+    }
+
+    /// Arc length from the start of interval k to its parameter u, by `nsub` Gauss pieces.
+    fn partial_length(&self, k: usize, u: f64, nsub: usize) -> f64 {
+        let piece = u / nsub as f64;
+        let mut sum = 0.0;
+        for p in 0..nsub {
+            let a = p as f64 * piece;
+            for (x, w) in self.rule.points().iter().zip(self.rule.weights()) {
+                sum += w * self.speed(k, a + x * piece);
+            }
+        }
+        sum * piece
+    }
+
+    fn length(&self) -> f64 {
+        *self.s.last().expect("non-empty")
+    }
+
+    /// The interval and its parameter u at arc length `s` from the start of the spline.
+    fn locate(&self, s: f64) -> (usize, f64) {
+        let n = self.cr.len();
+        let k = (self.s.partition_point(|&v| v <= s).max(1) - 1).min(n - 1);
+        let (h, len) = (self.h(k), self.s[k + 1] - self.s[k]);
+        let target = (s - self.s[k]).clamp(0.0, len);
+        let (mut lo, mut hi) = (0.0, h);
+        let mut u = h * target / len;
+        for _ in 0..100 {
+            let f = self.partial_length(k, u, self.nsub[k]) - target;
+            if f == 0.0 {
+                break;
+            }
+            if f > 0.0 {
+                hi = u;
+            } else {
+                lo = u;
+            }
+            let du = f / self.speed(k, u);
+            let mut next = u - du;
+            if !(lo..=hi).contains(&next) {
+                // Newton left the bracket: bisect.
+                next = 0.5 * (lo + hi);
+            }
+            let step = (next - u).abs();
+            u = next;
+            if step <= 4.0 * f64::EPSILON * h || hi - lo <= 4.0 * f64::EPSILON * h {
+                break;
+            }
+        }
+        (k, u)
+    }
+
+    /// (r, z, psi, cos psi, sin psi, 1/R1, d(1/R1)/ds) at arc length `s` from the start.
+    fn eval(&self, s: f64) -> [f64; 7] {
+        let (k, u) = self.locate(s);
+        let (x, y) = (cubic(&self.cr[k], u), cubic(&self.cz[k], u));
+        let v2 = x[1] * x[1] + y[1] * y[1];
+        let v = v2.sqrt();
+        let (c, sn) = (x[1] / v, y[1] / v);
+        let psi = self.psi[k] + turn(self.tangent(k, 0.0), [x[1], y[1]]);
+        let cross = x[1] * y[2] - y[1] * x[2];
+        let kappa = cross / (v2 * v);
+        let dkappa_dt = (x[1] * y[3] - y[1] * x[3]) / (v2 * v)
+            - 3.0 * cross * (x[1] * x[2] + y[1] * y[2]) / (v2 * v2 * v);
+        [x[0], y[0], psi, c, sn, kappa, dkappa_dt / v]
+    }
+
+    /// psi at the end of the spline.
+    fn end_psi(&self) -> f64 {
+        let k = self.cr.len() - 1;
+        let (d0, d1) = (self.tangent(k, 0.0), self.tangent(k, self.h(k)));
+        self.psi[k] + turn(d0, d1)
+    }
+
+    /// The smallest r on the spline and whether it lies strictly inside (not at either end).
+    fn min_r(&self) -> (f64, bool) {
+        let n = self.cr.len();
+        let mut best = (f64::INFINITY, false);
+        for k in 0..n {
+            let h = self.h(k);
+            let c = &self.cr[k];
+            let mut cand = vec![0.0, h];
+            // Roots of r'(u) = b + 2c u + 3d u^2 in (0, h).
+            let (qa, qb, qc) = (3.0 * c[3], 2.0 * c[2], c[1]);
+            if qa.abs() > 1e-300 {
+                let disc = qb * qb - 4.0 * qa * qc;
+                if disc >= 0.0 {
+                    let sq = disc.sqrt();
+                    cand.push((-qb + sq) / (2.0 * qa));
+                    cand.push((-qb - sq) / (2.0 * qa));
+                }
+            } else if qb.abs() > 1e-300 {
+                cand.push(-qc / qb);
+            }
+            for u in cand {
+                if !(0.0..=h).contains(&u) {
+                    continue;
+                }
+                let r = cubic(c, u)[0];
+                let inside = !((k == 0 && u == 0.0) || (k == n - 1 && u == h));
+                if r < best.0 {
+                    best = (r, inside);
+                }
+            }
+        }
+        best
+    }
 }
 
 /// A validated chain of segments, parametrised by arc length.
@@ -220,7 +609,9 @@ impl Meridian {
     /// Validate and parametrise a chain of segments.
     ///
     /// Errors ([`CoreError::InvalidGeometry`] naming the segment): no segments, non-finite
-    /// coordinates, coincident end points (zero length), an arc whose centre is not equidistant
+    /// coordinates, coincident end points (zero length), a spline with fewer than 2 points or
+    /// two coincident consecutive points (or a cusp, or an interval turning by more than
+    /// 0.9 pi: too few points for the curve), an arc whose centre is not equidistant
     /// from its end points, consecutive segments that do not join (gap above 1e-9 of the
     /// meridian's size), a kink so sharp that the meridian folds back (above [`MAX_KINK`]), a
     /// meridian that crosses to r < 0, one that touches the axis anywhere but at its two ends,
@@ -236,8 +627,34 @@ impl Meridian {
         let mut scale = 0.0_f64;
         for (i, seg) in segments.iter().enumerate() {
             let mut pts = vec![seg.start(), seg.end()];
-            if let Segment::Arc { centre, .. } = seg {
-                pts.push(*centre);
+            match seg {
+                Segment::Arc { centre, .. } => pts.push(*centre),
+                Segment::Spline {
+                    points,
+                    start_angle,
+                    end_angle,
+                } => {
+                    if [start_angle, end_angle]
+                        .iter()
+                        .any(|a| a.is_some_and(|v| !v.is_finite()))
+                    {
+                        return Err(CoreError::InvalidGeometry {
+                            segment: i,
+                            reason: "non-finite spline end angle".into(),
+                        });
+                    }
+                    if points.len() < 2 {
+                        return Err(CoreError::InvalidGeometry {
+                            segment: i,
+                            reason: format!(
+                                "a spline needs at least 2 points ({} given)",
+                                points.len()
+                            ),
+                        });
+                    }
+                    pts.extend_from_slice(points);
+                }
+                Segment::Line { .. } => {}
             }
             if !pts.iter().flatten().all(|v| v.is_finite()) {
                 return Err(CoreError::InvalidGeometry {
@@ -245,13 +662,37 @@ impl Meridian {
                     reason: "non-finite coordinates".into(),
                 });
             }
-            for p in [seg.start(), seg.end()] {
+            let own: &[Point] = match seg {
+                Segment::Spline { points, .. } => points,
+                _ => &pts[..2],
+            };
+            for p in own {
                 scale = scale.max(p[0].abs()).max(p[1].abs());
             }
         }
         for (i, seg) in segments.iter().enumerate() {
             let (a, b) = (seg.start(), seg.end());
-            let chord = (b[0] - a[0]).hypot(b[1] - a[1]);
+            let mut chord = (b[0] - a[0]).hypot(b[1] - a[1]);
+            if let Segment::Spline { points, .. } = seg {
+                // Consecutive points must be distinct; the length is the polyline's (a closed
+                // spline has start = end).
+                chord = 0.0;
+                for (k, w) in points.windows(2).enumerate() {
+                    let d = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+                    if d <= JOIN_TOLERANCE * scale.max(f64::MIN_POSITIVE) {
+                        return Err(CoreError::InvalidGeometry {
+                            segment: i,
+                            reason: format!(
+                                "spline points {k} and {} coincide ({}, {})",
+                                k + 1,
+                                w[1][0],
+                                w[1][1]
+                            ),
+                        });
+                    }
+                    chord += d;
+                }
+            }
             scale = scale.max(chord);
             if chord <= JOIN_TOLERANCE * scale.max(f64::MIN_POSITIVE) {
                 return Err(CoreError::InvalidGeometry {
@@ -268,7 +709,7 @@ impl Meridian {
         for (i, seg) in segments.iter().enumerate() {
             let bad = |reason: String| CoreError::InvalidGeometry { segment: i, reason };
             let (start, end) = (seg.start(), seg.end());
-            let (kind, length, psi_start, psi_end) = match *seg {
+            let (kind, length, psi_start, psi_end) = match seg {
                 Segment::Line { .. } => {
                     let d = [end[0] - start[0], end[1] - start[1]];
                     let len = d[0].hypot(d[1]);
@@ -287,7 +728,7 @@ impl Meridian {
                         psi,
                     )
                 }
-                Segment::Arc { centre, ccw, .. } => {
+                &Segment::Arc { centre, ccw, .. } => {
                     let ra = (start[0] - centre[0]).hypot(start[1] - centre[1]);
                     let rb = (end[0] - centre[0]).hypot(end[1] - centre[1]);
                     if ra == 0.0 || (ra - rb).abs() > RADIUS_TOLERANCE * ra.max(rb) {
@@ -346,6 +787,29 @@ impl Meridian {
                         psi0 + shift,
                         psi0 + shift + sweep,
                     )
+                }
+                Segment::Spline {
+                    points,
+                    start_angle,
+                    end_angle,
+                } => {
+                    let table =
+                        SplineTable::new(points, [*start_angle, *end_angle], prev_end_psi, bad)?;
+                    let (rmin, inside) = table.min_r();
+                    if rmin < -tol {
+                        return Err(bad(format!(
+                            "the spline crosses the axis (reaches r = {rmin})"
+                        )));
+                    }
+                    if inside && rmin <= tol {
+                        return Err(bad(
+                            "the spline touches the axis inside the meridian; poles are \
+                             allowed only at the two ends"
+                                .into(),
+                        ));
+                    }
+                    let (len, p0, p1) = (table.length(), table.psi[0], table.end_psi());
+                    (Kind::Spline(Box::new(table)), len, p0, p1)
                 }
             };
             for p in [start, end] {
@@ -417,11 +881,16 @@ impl Meridian {
         let mut pts: Vec<(Point, usize)> = Vec::new();
         for i in 0..self.n_segments() {
             let (a, b) = self.segment_range(i);
-            for k in 0..=PER_SEGMENT {
+            // Splines: a few samples per interval as well (each interval is a gentle cubic).
+            let per_segment = match &self.data[i].kind {
+                Kind::Spline(table) => PER_SEGMENT.max(4 * table.cr.len()),
+                _ => PER_SEGMENT,
+            };
+            for k in 0..=per_segment {
                 if i > 0 && k == 0 {
                     continue;
                 }
-                let s = a + (b - a) * k as f64 / PER_SEGMENT as f64;
+                let s = a + (b - a) * k as f64 / per_segment as f64;
                 let p = self.eval_in_segment(i, s);
                 pts.push(([p.r, p.z], i));
             }
@@ -474,6 +943,17 @@ impl Meridian {
         (d.s0, d.s0 + d.length)
     }
 
+    /// Arc lengths (from the start of the meridian) of the points of segment `i` when it is a
+    /// spline, `None` otherwise: element ends placed there keep the jumps of d(1/R1)/ds out of
+    /// the elements' interiors (the Gauss rule then keeps its order).
+    pub fn spline_knots(&self, i: usize) -> Option<Vec<f64>> {
+        let d = &self.data[i];
+        match &d.kind {
+            Kind::Spline(table) => Some(table.s.iter().map(|v| d.s0 + v).collect()),
+            _ => None,
+        }
+    }
+
     /// Size of the meridian (largest coordinate or chord): the scale of the tolerances.
     pub fn scale(&self) -> f64 {
         self.scale
@@ -505,7 +985,7 @@ impl Meridian {
     pub fn eval_in_segment(&self, i: usize, s: f64) -> MeridianPoint {
         let d = &self.data[i];
         let t = s - d.s0;
-        let (r, z, psi, cos_psi, sin_psi, inv_r1) = match d.kind {
+        let (r, z, psi, cos_psi, sin_psi, inv_r1, d_inv_r1) = match d.kind {
             Kind::Line { cos, sin, psi } => {
                 let (r, z) = if t == 0.0 {
                     (d.start[0], d.start[1])
@@ -514,7 +994,7 @@ impl Meridian {
                 } else {
                     (d.start[0] + t * cos, d.start[1] + t * sin)
                 };
-                (r, z, psi, cos, sin, 0.0)
+                (r, z, psi, cos, sin, 0.0, 0.0)
             }
             Kind::Arc {
                 centre,
@@ -534,7 +1014,18 @@ impl Meridian {
                 };
                 let psi = alpha + sense * 0.5 * PI + psi_shift;
                 // cos psi = -sense sin alpha, sin psi = sense cos alpha.
-                (r, z, psi, -sense * sa, sense * ca, sense / radius)
+                (r, z, psi, -sense * sa, sense * ca, sense / radius, 0.0)
+            }
+            Kind::Spline(ref table) => {
+                let [r, z, psi, c, sn, k1, dk1] = table.eval(t);
+                let (r, z) = if t == 0.0 {
+                    (d.start[0], d.start[1])
+                } else if t == d.length {
+                    (d.end[0], d.end[1])
+                } else {
+                    (r, z)
+                };
+                (r, z, psi, c, sn, k1, dk1)
             }
         };
         let (inv_r2, d_inv_r2) = if self.on_axis(r) {
@@ -552,7 +1043,7 @@ impl Meridian {
             sin_psi,
             inv_r1,
             inv_r2,
-            d_inv_r1: 0.0,
+            d_inv_r1,
             d_inv_r2,
         }
     }
@@ -708,5 +1199,189 @@ mod tests {
         assert!(r.contains("crosses the axis"), "{r}");
         let (_, r) = reason(Meridian::new(vec![]).unwrap_err());
         assert!(r.contains("no segments"), "{r}");
+    }
+
+    /// A spline through `n` points on the quarter circle of radius 1 around (2, 0), from angle
+    /// -pi/4 to pi/4 (ccw), against the exact arc: the largest errors over 997 stations of
+    /// (position, psi, 1/R1) and the arc-length error.
+    fn spline_arc_errors(n: usize) -> [f64; 4] {
+        let (a0, sweep) = (-0.25 * PI, 0.5 * PI);
+        let pts: Vec<Point> = (0..n)
+            .map(|k| {
+                let a = a0 + sweep * k as f64 / (n - 1) as f64;
+                [2.0 + a.cos(), a.sin()]
+            })
+            .collect();
+        let spline = Meridian::new(vec![Segment::spline(pts.clone())]).unwrap();
+        let arc = Meridian::new(vec![Segment::arc(pts[0], pts[n - 1], [2.0, 0.0], true)]).unwrap();
+        let mut err = [0.0_f64; 4];
+        err[3] = (spline.length() - arc.length()).abs();
+        for j in 1..998 {
+            let s = arc.length() * j as f64 / 998.0;
+            let (p, q) = (spline.eval(s), arc.eval(s));
+            err[0] = err[0].max((p.r - q.r).hypot(p.z - q.z));
+            err[1] = err[1].max((p.psi - q.psi).abs());
+            err[2] = err[2].max((p.inv_r1 - q.inv_r1).abs());
+        }
+        err
+    }
+
+    #[test]
+    fn spline_through_arc_points_converges_to_the_arc() {
+        let (e20, e40, e80) = (
+            spline_arc_errors(20),
+            spline_arc_errors(40),
+            spline_arc_errors(80),
+        );
+        eprintln!("spline vs arc [position, psi, 1/R1, length] errors:");
+        eprintln!("  20 points {e20:?}\n  40 points {e40:?}\n  80 points {e80:?}");
+        // Interpolation theory: position and length O(h^4) (ratio 16 per halving), psi O(h^3)
+        // (8), 1/R1 O(h^2) (4). Asserted a little below the theoretical ratios.
+        for (c, f) in [(e20, e40), (e40, e80)] {
+            assert!(c[0] / f[0] >= 12.0, "position ratio {}", c[0] / f[0]);
+            assert!(c[1] / f[1] >= 6.0, "psi ratio {}", c[1] / f[1]);
+            assert!(c[2] / f[2] >= 3.0, "curvature ratio {}", c[2] / f[2]);
+        }
+        // 40 points, measured 7.4e-8, 1.0e-5, 1.1e-3 and 2.6e-9 (length): bounds a factor ~3 above.
+        assert!(e40[0] < 2.5e-7 && e40[1] < 3e-5 && e40[2] < 3e-3, "{e40:?}");
+        assert!(e40[3] < 1e-8, "{e40:?}");
+    }
+
+    #[test]
+    fn spline_through_collinear_points_is_a_straight_line() {
+        // Uneven spacing; the chord parametrisation makes r(t), z(t) exactly linear.
+        let pts = vec![[1.0, 0.0], [1.1, 0.2], [1.15, 0.3], [1.4, 0.8], [1.5, 1.0]];
+        let m = Meridian::new(vec![Segment::spline(pts)]).unwrap();
+        assert!(close(m.length(), 0.5_f64.hypot(1.0), 1e-14));
+        let psi = 2.0_f64.atan();
+        for j in 0..=50 {
+            let s = m.length() * j as f64 / 50.0;
+            let p = m.eval(s);
+            assert!(p.inv_r1.abs() < 1e-12 && p.d_inv_r1.abs() < 1e-10, "{p:?}");
+            assert!(close(p.psi, psi, 1e-13), "{p:?}");
+            assert!(close(p.r, 1.0 + s * psi.cos(), 1e-13), "{p:?}");
+            assert!(close(p.z, s * psi.sin(), 1e-13), "{p:?}");
+        }
+        // Two points: a line too.
+        let m = Meridian::new(vec![Segment::spline(vec![[1.0, 0.0], [2.0, 1.0]])]).unwrap();
+        assert!(m.eval(0.7).inv_r1.abs() < 1e-14);
+    }
+
+    #[test]
+    fn spline_derivatives_match_finite_differences_on_an_ellipse() {
+        // 25 points on the right half of the ellipse (r - 2)^2/0.5^2 + z^2/1.0^2 = 1: a
+        // genuinely non-circular curve, so d(1/R1)/ds != 0.
+        let n = 25;
+        let pts: Vec<Point> = (0..n)
+            .map(|k| {
+                let a = -0.5 * PI + PI * k as f64 / (n - 1) as f64;
+                [2.0 + 0.5 * a.cos(), a.sin()]
+            })
+            .collect();
+        let m = Meridian::new(vec![Segment::spline(pts)]).unwrap();
+        let table = match &m.data[0].kind {
+            Kind::Spline(t) => t.as_ref().clone(),
+            _ => unreachable!(),
+        };
+        // Central differences in the middle of each interval (d(1/R1)/ds jumps at the knots):
+        // step 1e-4, truncation ~1e-8 relative, round-off ~1e-12/1e-4; tolerance 1e-6.
+        let hstep = 1e-4;
+        let mut largest_dk1 = 0.0_f64;
+        for k in 0..n - 1 {
+            let s = 0.5 * (table.s[k] + table.s[k + 1]);
+            let (a, p, b) = (m.eval(s - hstep), m.eval(s), m.eval(s + hstep));
+            let fd = |f: fn(&MeridianPoint) -> f64| (f(&b) - f(&a)) / (2.0 * hstep);
+            let scale = 1.0 + p.inv_r1.abs();
+            assert!((fd(|q| q.r) - p.cos_psi).abs() < 1e-6, "k {k}");
+            assert!((fd(|q| q.z) - p.sin_psi).abs() < 1e-6, "k {k}");
+            assert!((fd(|q| q.psi) - p.inv_r1).abs() < 1e-6 * scale, "k {k}");
+            assert!(
+                (fd(|q| q.inv_r1) - p.d_inv_r1).abs() < 1e-6 * (1.0 + p.d_inv_r1.abs()),
+                "k {k}: fd {} vs {}",
+                fd(|q| q.inv_r1),
+                p.d_inv_r1
+            );
+            assert!((fd(|q| q.inv_r2) - p.d_inv_r2).abs() < 1e-6, "k {k}");
+            largest_dk1 = largest_dk1.max(p.d_inv_r1.abs());
+        }
+        // The ellipse's curvature varies by O(1) per unit length: the check is not vacuous.
+        assert!(largest_dk1 > 1.0, "{largest_dk1}");
+        // Arc length: s(t) inverted to round-off (the point at s has arc length s).
+        let p = m.eval(1.234);
+        let (k, u) = table.locate(1.234);
+        assert!(close(
+            table.s[k] + table.partial_length(k, u, 64),
+            1.234,
+            1e-14
+        ));
+        assert!(close(p.r, cubic(&table.cr[k], u)[0], 1e-15));
+    }
+
+    #[test]
+    fn spline_joins_neighbours_with_given_end_angles() {
+        // Cylinder r = 1 up to z = 1, then a spline through points of the quarter circle
+        // around (0.5, 1) with its start tangent clamped to psi = pi/2: no kink at the joint.
+        let pts: Vec<Point> = (0..=20)
+            .map(|k| {
+                let a = 0.5 * PI * k as f64 / 20.0;
+                [0.5 + 0.5 * a.cos(), 1.0 + 0.5 * a.sin()]
+            })
+            .collect();
+        let line = Segment::line([1.0, 0.0], [1.0, 1.0]);
+        let m = Meridian::new(vec![
+            line.clone(),
+            Segment::spline_with_angles(pts.clone(), Some(0.5 * PI), Some(PI)),
+        ])
+        .unwrap();
+        assert_eq!(m.kink(1), 0.0);
+        let knots = m.spline_knots(1).unwrap();
+        assert!(knots.len() == 21 && knots[0] == 1.0 && knots[20] == m.length());
+        assert!(m.spline_knots(0).is_none());
+        let p = m.eval_in_segment(1, m.segment_range(1).1);
+        assert!(close(p.psi, PI, 1e-14) && p.r == 0.5 && p.z == 1.5);
+        // Free ends: the end tangent is only O(h^3) right, a (tiny) kink is recorded.
+        let m = Meridian::new(vec![line, Segment::spline(pts)]).unwrap();
+        assert!(m.kink(1) != 0.0 && m.kink(1).abs() < 1e-4, "{}", m.kink(1));
+    }
+
+    #[test]
+    fn rejects_bad_splines() {
+        let sp = |p: Vec<Point>| Meridian::new(vec![Segment::spline(p)]).unwrap_err();
+        let (i, r) = reason(sp(vec![[1.0, 0.0]]));
+        assert!(i == 0 && r.contains("at least 2 points"), "{r}");
+        let (_, r) = reason(sp(vec![[1.0, 0.0], [1.0, f64::NAN], [1.0, 2.0]]));
+        assert!(r.contains("non-finite"), "{r}");
+        let (_, r) = reason(sp(vec![[1.0, 0.0], [1.0, 1.0], [1.0, 1.0], [1.0, 2.0]]));
+        assert!(r.contains("points 1 and 2 coincide"), "{r}");
+        // A loop crossing itself.
+        let (_, r) = reason(sp(vec![
+            [1.0, 0.0],
+            [2.0, 1.0],
+            [1.5, 1.5],
+            [1.0, 1.0],
+            [2.0, 0.0],
+        ]));
+        assert!(r.contains("crosses itself"), "{r}");
+        // A spline bulging across the axis.
+        let (_, r) = reason(sp(vec![[0.5, 0.0], [0.01, 0.5], [0.5, 1.0], [0.5, 1.5]]));
+        assert!(r.contains("crosses the axis"), "{r}");
+        // Joins: the spline must start where the line ends.
+        let (i, r) = reason(
+            Meridian::new(vec![
+                Segment::line([1.0, 0.0], [1.0, 1.0]),
+                Segment::spline(vec![[1.0, 1.1], [1.0, 2.0]]),
+            ])
+            .unwrap_err(),
+        );
+        assert!(i == 1 && r.contains("does not join"), "{r}");
+        let (_, r) = reason(
+            Meridian::new(vec![Segment::spline_with_angles(
+                vec![[1.0, 0.0], [1.0, 1.0]],
+                Some(f64::INFINITY),
+                None,
+            )])
+            .unwrap_err(),
+        );
+        assert!(r.contains("non-finite"), "{r}");
     }
 }
