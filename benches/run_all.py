@@ -21,8 +21,11 @@ import tirefe
 
 sys.path.insert(0, str(Path(__file__).parent))
 import bench_eigen
+import bench_numpy
 import bench_ring
+import bench_scaling
 import bench_shell
+import bench_sweep
 
 
 def main() -> None:
@@ -49,6 +52,18 @@ def main() -> None:
         "## Shell model: tirefe against SciPy on the same matrices, and scaling",
         "",
         bench_shell.table(),
+        "",
+        "## Shell model: tirefe against the same discretisation in NumPy and SciPy",
+        "",
+        bench_numpy.table(),
+        "",
+        "## Shell model: band assembly and shift-invert vs dense, 10 to 10,000 elements",
+        "",
+        bench_scaling.table(),
+        "",
+        "## Sweep engine: many pressures and harmonics in one parallel call",
+        "",
+        bench_sweep.table(),
         "",
     ]
     if "--no-calculix" not in sys.argv:

@@ -94,6 +94,26 @@ pub enum CoreError {
         load_factor: f64,
         residual: f64,
     },
+    /// A solve of a sweep ([`crate::shell::sweep`]) failed: the model (index into the sweep's
+    /// models), the load case (NaN when the model itself is bad), what failed (`task`:
+    /// "equilibrium", "modes of n = 3 cos", "the model build") and the underlying error.
+    SweepFailed {
+        model: usize,
+        pressure: f64,
+        omega: f64,
+        task: String,
+        source: Box<CoreError>,
+    },
+}
+
+impl CoreError {
+    /// The error behind the context of a [`CoreError::SweepFailed`] (itself otherwise).
+    pub fn root(&self) -> &CoreError {
+        match self {
+            CoreError::SweepFailed { source, .. } => source.root(),
+            other => other,
+        }
+    }
 }
 
 impl fmt::Display for CoreError {
@@ -195,6 +215,22 @@ impl fmt::Display for CoreError {
                 "nonlinear static solve did not converge: {reason}; last converged load factor \
                  {load_factor:.6}, last residual norm {residual:.6e}"
             ),
+            CoreError::SweepFailed {
+                model,
+                pressure,
+                omega,
+                task,
+                source,
+            } => {
+                write!(f, "sweep: {task} of model {model}")?;
+                if !(pressure.is_nan() && omega.is_nan()) {
+                    write!(
+                        f,
+                        " at case (pressure = {pressure} Pa, omega = {omega} rad/s)"
+                    )?;
+                }
+                write!(f, " failed: {source}")
+            }
         }
     }
 }

@@ -7,6 +7,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use faer::Mat;
+use numpy::ndarray::IxDyn;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -17,7 +18,7 @@ use crate::error::CoreError;
 use crate::shell::{
     BoundaryCondition, Component, Dof, DofRef, ElementOptions, Family, Harmonic, HarmonicOverride,
     LinearConstraint, MassMoments, Meridian, Mesh, NewtonOptions, Ply, Segment, SegmentMesh,
-    ShellModel, Wall,
+    ShellModel, SweepOptions, Wall,
 };
 
 pyo3::create_exception!(
@@ -28,7 +29,7 @@ pyo3::create_exception!(
 );
 
 fn to_pyerr(e: CoreError) -> PyErr {
-    match e {
+    match e.root() {
         CoreError::NoConvergence { .. } | CoreError::NotConverged { .. } => {
             ConvergenceError::new_err(e.to_string())
         }
@@ -115,12 +116,19 @@ fn wall_from_parts((a, b, d, m): WallParts) -> Result<Wall, CoreError> {
     )
 }
 
-/// laminate(plies) -> (A, B, D, [I0, I1, I2])
+/// laminate(plies, drop_coupling=False) -> (A, B, D, [I0, I1, I2], dropped)
 ///
 /// Classical lamination theory. Each ply is (E1, E2, G12, nu12, thickness, angle, density) in
-/// Pa, m, rad, kg/m^3, listed from the inner surface (opposite the normal) outward.
+/// Pa, m, rad, kg/m^3, listed from the inner surface (opposite the normal) outward. With
+/// `drop_coupling` the 16/26 terms are set to zero (balanced-orthotropic approximation) and
+/// `dropped` is the largest of them relative to its matrix's diagonal; without it a wall with
+/// such terms is an error and `dropped` is 0.
 #[pyfunction]
-fn laminate(plies: Vec<(f64, f64, f64, f64, f64, f64, f64)>) -> PyResult<WallParts> {
+#[pyo3(signature = (plies, drop_coupling=false))]
+fn laminate(
+    plies: Vec<(f64, f64, f64, f64, f64, f64, f64)>,
+    drop_coupling: bool,
+) -> PyResult<(WallParts, f64)> {
     let plies: Vec<Ply> = plies
         .into_iter()
         .map(|(e1, e2, g12, nu12, thickness, angle, density)| Ply {
@@ -133,9 +141,12 @@ fn laminate(plies: Vec<(f64, f64, f64, f64, f64, f64, f64)>) -> PyResult<WallPar
             density,
         })
         .collect();
-    Wall::from_plies(&plies)
-        .map(|w| wall_parts(&w))
-        .map_err(to_pyerr)
+    let (wall, dropped) = if drop_coupling {
+        Wall::from_plies_dropping_coupling(&plies).map_err(to_pyerr)?
+    } else {
+        (Wall::from_plies(&plies).map_err(to_pyerr)?, 0.0)
+    };
+    Ok((wall_parts(&wall), dropped))
 }
 
 /// check_wall(A, B, D, [I0, I1, I2]) -> None: the validation a wall gets before any solve.
@@ -300,6 +311,8 @@ fn nodes_dict<'py>(
     nodes.set_item("z", PyArray1::from_slice(py, &mesh.node_z))?;
     nodes.set_item("psi", PyArray1::from_vec(py, psi))?;
     nodes.set_item("element_zone", mesh.element_zones())?;
+    let element_nodes: Vec<[usize; 2]> = mesh.elements.iter().map(|e| e.nodes).collect();
+    nodes.set_item("element_nodes", element_nodes)?;
     let kinks: Vec<(usize, usize, f64)> = mesh
         .kinks
         .iter()
@@ -309,15 +322,19 @@ fn nodes_dict<'py>(
     Ok(nodes)
 }
 
-/// shell_mesh(segments, mesh) -> nodes
+/// shell_mesh(segments, mesh, wall_ids=None) -> nodes
 ///
 /// Validates the meridian and its mesh (the checks a model gets before any solve) and returns
-/// the nodes: a dict of s, r, z, psi and the zone (segment) of each element.
+/// the nodes: a dict of s, r, z, psi and the zone (segment) of each element. `wall_ids` (one
+/// per segment, equal for equal walls) splits the joints where the wall changes, as a model
+/// does.
 #[pyfunction]
+#[pyo3(signature = (segments, mesh, wall_ids=None))]
 fn shell_mesh<'py>(
     py: Python<'py>,
     segments: Vec<(String, Vec<f64>)>,
     mesh: Vec<(usize, f64)>,
+    wall_ids: Option<Vec<usize>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let build = || -> Result<(Meridian, Mesh), CoreError> {
         let segs = segments
@@ -330,7 +347,11 @@ fn shell_mesh<'py>(
             .iter()
             .map(|&(n, g)| SegmentMesh::graded(n, g))
             .collect();
-        let mesh = Mesh::new(&meridian, &spec)?;
+        // The joints a model splits where the wall changes (ShellModel::new), given walls.
+        let ids = wall_ids.clone().unwrap_or_default();
+        let mesh = Mesh::with_split_joints(&meridian, &spec, |seg| {
+            ids.len() > seg && ids[seg] != ids[seg - 1]
+        })?;
         Ok((meridian, mesh))
     };
     let (meridian, mesh) = build().map_err(to_pyerr)?;
@@ -582,6 +603,167 @@ fn shell_matrices<'py>(
     Ok((mat_to_numpy(py, &k)?, mat_to_numpy(py, &m)?, free))
 }
 
+/// One model of [`shell_sweep`]: the arguments of `shell_modes` before `harmonics`, then
+/// gauss_points, rotary_inertia, loaded_zones, harmonic_overrides.
+type SweepModelSpec = (
+    Vec<(String, Vec<f64>)>,
+    Vec<WallParts>,
+    Vec<(usize, f64)>,
+    Vec<BcSpec>,
+    Vec<ConstraintSpec>,
+    usize,
+    bool,
+    Option<Vec<bool>>,
+    Vec<OverrideSpec>,
+);
+
+fn parse_method(solver: &str) -> PyResult<Method> {
+    match solver {
+        "auto" => Ok(Method::Auto),
+        "dense" => Ok(Method::Dense),
+        "shift_invert" => Ok(Method::ShiftInvert),
+        other => Err(PyValueError::new_err(format!(
+            "solver = {other:?} must be 'auto', 'dense' or 'shift_invert'"
+        ))),
+    }
+}
+
+/// shell_sweep(models, cases, tasks, k, threads=0, keep_shapes=False, solver="auto",
+///             equilibrium="linear", increments=10) -> dict
+///
+/// The lowest `k` modes of every (model, load case, row) at once ([`crate::shell::sweep`]).
+/// `models`: a list of model specs, each the tuple (segments, walls, mesh, bcs, constraints,
+/// gauss_points, rotary_inertia, loaded_zones, harmonic_overrides) (the `shell_modes`
+/// arguments of the same names); `cases`: a list of (pressure Pa, omega rad/s); `tasks`: a list
+/// of (n, "cos" | "sin") rows. For every (model, case) the n = 0 equilibrium (linear or
+/// nonlinear, none when pressure = omega = 0) is solved once, then every row; both stages run
+/// in parallel in a rayon pool of `threads` threads (0: one per CPU) without the GIL. The
+/// results do not depend on `threads`, bit for bit.
+///
+/// Returns a dict of NumPy arrays: "eigenvalues" and "frequencies_hz" (float64), "dominant"
+/// (int8: 0 = w, 1 = u, 2 = v), "mw", "mv" (int64), all shaped (models, cases, rows, k);
+/// "n_dof" (int64, per model); "shapes" shaped (models, cases, rows, k, max dof) (NaN past a
+/// smaller model's dof) when `keep_shapes`, else None. A failing equilibrium or eigen-solve
+/// raises ValueError (ConvergenceError for a solver that did not converge) naming the model
+/// index, the case and the row.
+#[pyfunction]
+#[pyo3(signature = (models, cases, tasks, k, threads=0, keep_shapes=false, solver="auto",
+                    equilibrium="linear", increments=10))]
+#[allow(clippy::too_many_arguments)]
+fn shell_sweep<'py>(
+    py: Python<'py>,
+    models: Vec<SweepModelSpec>,
+    cases: Vec<(f64, f64)>,
+    tasks: Vec<(u32, String)>,
+    k: usize,
+    threads: usize,
+    keep_shapes: bool,
+    solver: &str,
+    equilibrium: &str,
+    increments: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let nonlinear = match equilibrium {
+        "linear" => false,
+        "nonlinear" => true,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "equilibrium = {other:?} must be 'linear' or 'nonlinear'"
+            )))
+        }
+    };
+    let opts = SweepOptions {
+        k,
+        threads,
+        keep_shapes,
+        eigen: EigenOptions {
+            method: parse_method(solver)?,
+            ..Default::default()
+        },
+        nonlinear,
+        newton: NewtonOptions {
+            increments,
+            ..Default::default()
+        },
+    };
+    let harmonics = tasks
+        .iter()
+        .map(|(n, f)| {
+            Ok(Harmonic {
+                n: *n,
+                family: parse_family(f)?,
+            })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let specs: Vec<ShellSpec> = models
+        .into_iter()
+        .map(
+            |(
+                segments,
+                walls,
+                mesh,
+                bcs,
+                constraints,
+                gauss_points,
+                rotary_inertia,
+                loaded_zones,
+                overrides,
+            )| {
+                ShellSpec {
+                    segments,
+                    walls,
+                    mesh,
+                    bcs,
+                    constraints,
+                    gauss_points,
+                    rotary_inertia,
+                    loaded_zones,
+                    overrides,
+                }
+            },
+        )
+        .collect();
+    let built = detached(py, "shell_sweep", move || {
+        let mut models = Vec::with_capacity(specs.len());
+        for (i, spec) in specs.into_iter().enumerate() {
+            // A bad spec is reported with its index (the same wrapper as a failed solve).
+            models.push(spec.build().map_err(|e| CoreError::SweepFailed {
+                model: i,
+                pressure: f64::NAN,
+                omega: f64::NAN,
+                task: "the model build".into(),
+                source: Box::new(e),
+            })?);
+        }
+        crate::shell::sweep(&models, &cases, &harmonics, &opts)
+    })?;
+    let d = PyDict::new(py);
+    let dims = built.dims.to_vec();
+    let shaped_f = |v: Vec<f64>, dims: &[usize]| PyArray1::from_vec(py, v).reshape(IxDyn(dims));
+    d.set_item("eigenvalues", shaped_f(built.eigenvalues, &dims)?)?;
+    d.set_item("frequencies_hz", shaped_f(built.frequencies_hz, &dims)?)?;
+    let dominant: Vec<i8> = built.dominant.iter().map(|&c| c as i8).collect();
+    d.set_item(
+        "dominant",
+        PyArray1::from_vec(py, dominant).reshape(IxDyn(&dims))?,
+    )?;
+    for (name, v) in [("mw", built.mw), ("mv", built.mv)] {
+        let v: Vec<i64> = v.into_iter().map(i64::from).collect();
+        d.set_item(name, PyArray1::from_vec(py, v).reshape(IxDyn(&dims))?)?;
+    }
+    let n_dof: Vec<i64> = built.n_dof.iter().map(|&n| n as i64).collect();
+    let max_dof = built.n_dof.iter().copied().max().unwrap_or(0);
+    d.set_item("n_dof", PyArray1::from_vec(py, n_dof))?;
+    match built.shapes {
+        Some(s) => {
+            let mut sd = dims.clone();
+            sd.push(max_dof);
+            d.set_item("shapes", shaped_f(s, &sd)?)?
+        }
+        None => d.set_item("shapes", py.None())?,
+    }
+    Ok(d)
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -592,5 +774,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(shell_modes, m)?)?;
     m.add_function(wrap_pyfunction!(shell_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(shell_matrices, m)?)?;
+    m.add_function(wrap_pyfunction!(shell_sweep, m)?)?;
     Ok(())
 }

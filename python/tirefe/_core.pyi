@@ -22,17 +22,26 @@ WallParts = tuple[list[list[float]], list[list[float]], list[list[float]], list[
 
 def laminate(
     plies: list[tuple[float, float, float, float, float, float, float]],
-) -> WallParts:
-    """Classical lamination theory: (A, B, D, [I0, I1, I2]) from plies
-    (E1, E2, G12, nu12, thickness, angle, density), inner surface first. SI units."""
+    drop_coupling: bool = False,
+) -> tuple[WallParts, float]:
+    """Classical lamination theory: ((A, B, D, [I0, I1, I2]), dropped) from plies
+    (E1, E2, G12, nu12, thickness, angle, density), inner surface first. SI units. With
+    drop_coupling the 16/26 terms are zeroed and dropped is the largest relative to the
+    diagonal."""
 
 def check_wall(
     a: list[list[float]], b: list[list[float]], d: list[list[float]], mass: list[float]
 ) -> None:
     """Validate a wall; raises ValueError naming the problem."""
 
-def shell_mesh(segments: list[tuple[str, list[float]]], mesh: list[tuple[int, float]]) -> Nodes:
-    """Validate a meridian and its mesh; the nodes (s, r, z, psi, element_zone)."""
+def shell_mesh(
+    segments: list[tuple[str, list[float]]],
+    mesh: list[tuple[int, float]],
+    wall_ids: list[int] | None = None,
+) -> Nodes:
+    """Validate a meridian and its mesh; the nodes (s, r, z, psi, element_zone). Segments:
+    ("line", [r0, z0, r1, z1]), ("arc", [r0, z0, r1, z1, rc, zc, ccw]) or
+    ("spline", [psi_start, psi_end, r0, z0, r1, z1, ...]) (NaN angle: a free end)."""
 
 def shell_modes(
     segments: list[tuple[str, list[float]]],
@@ -69,3 +78,37 @@ def shell_matrices(
     harmonic_overrides: list[tuple[int, list[tuple[int, list[str]]], list[object]]] = ...,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[int]]:
     """Reduced stiffness and mass matrices of one harmonic, and the full dof of each row."""
+
+SweepModelSpec = tuple[
+    list[tuple[str, list[float]]],  # segments
+    list[WallParts],  # walls
+    list[tuple[int, float]],  # mesh
+    list[tuple[int, list[str]]],  # bcs
+    list[tuple[int, str, list[tuple[int, str, float]]]],  # constraints
+    int,  # gauss_points
+    bool,  # rotary_inertia
+    list[bool] | None,  # loaded_zones
+    list[tuple[int, list[tuple[int, list[str]]], list[object]]],  # harmonic_overrides
+]
+
+def shell_sweep(
+    models: list[SweepModelSpec],
+    cases: list[tuple[float, float]],
+    tasks: list[tuple[int, str]],
+    k: int,
+    threads: int = 0,
+    keep_shapes: bool = False,
+    solver: str = "auto",
+    equilibrium: str = "linear",
+    increments: int = 10,
+) -> dict[str, npt.NDArray[np.generic] | None]:
+    """The lowest k modes of every (model, (pressure, omega) case, (n, family) row).
+
+    The equilibrium of each (model, case) is solved once; equilibria and eigen-solves run in
+    parallel in a rayon pool of ``threads`` threads (0: one per CPU), the result independent of
+    ``threads`` bit for bit. Returns ``eigenvalues``, ``frequencies_hz`` (float64),
+    ``dominant`` (int8, 0 = w, 1 = u, 2 = v), ``mw``, ``mv`` (int64), all shaped
+    (models, cases, rows, k); ``n_dof`` (per model); ``shapes`` (models, cases, rows, k,
+    max dof; NaN past a smaller model's dof) or None. A failed solve raises ValueError
+    (ConvergenceError for a solver that did not converge) naming the model, case and row.
+    """

@@ -199,6 +199,19 @@ impl SymBand {
         Ok(())
     }
 
+    /// A(i, j) += v for i >= j within the band, without the checks of [`SymBand::add`]: the
+    /// inner loop of the reduced assembly, whose pattern (and so its bandwidth) is known.
+    /// Panics (index out of the storage) only on a bug.
+    #[inline]
+    pub(crate) fn add_lower(&mut self, i: usize, j: usize, v: f64) {
+        debug_assert!(
+            i >= j && i - j <= self.b && i < self.n,
+            "({i}, {j}) outside the band"
+        );
+        let k = self.idx(i, j);
+        self.data[k] += v;
+    }
+
     /// The first non-finite stored entry as a row-major dense index, if any.
     pub(crate) fn first_non_finite(&self) -> Option<usize> {
         let w = self.b + 1;

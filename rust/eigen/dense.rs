@@ -4,10 +4,19 @@
 //! faer has no symmetric-definite generalized solver (its `generalized_eigen` is the complex QZ),
 //! so the reduction is done here. The eigenvectors come out M-orthonormal: X^T M X = I.
 
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt;
+use faer::linalg::cholesky::llt::factor::LltError;
+use faer::linalg::evd::{self, ComputeEigenvectors, EvdError};
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
-use faer::{Mat, MatRef, Par, Side};
+use faer::{Mat, MatRef, Par};
+
+fn default<T: Default>() -> T {
+    T::default()
+}
 
 use crate::error::CoreError;
 
@@ -16,6 +25,57 @@ use crate::error::CoreError;
 pub struct GeneralizedEigen {
     pub values: Vec<f64>,
     pub vectors: Mat<f64>,
+}
+
+/// Symmetric eigendecomposition of the lower triangle of `a` with faer forced sequential
+/// (values ascending, vectors as columns).
+///
+/// Why not `Mat::self_adjoint_eigen`: it takes faer's global parallelism (rayon by default),
+/// whose fork-join overhead dominates the small matrices of one harmonic, and whose blocking
+/// depends on the size of the enclosing rayon pool, so a sweep would not give bitwise the same
+/// result on 1 and 2 threads. Sweeps run in parallel over harmonics and load cases instead.
+pub(crate) fn sym_evd_seq(a: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>), EvdError> {
+    let n = a.nrows();
+    let mut u = Mat::<f64>::zeros(n, n);
+    let mut s = Diag::<f64>::zeros(n);
+    let par = Par::Seq;
+    let req = evd::self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::Yes, par, default());
+    let mut buf = MemBuffer::new(req);
+    evd::self_adjoint_evd(
+        a,
+        s.as_mut(),
+        Some(u.as_mut()),
+        par,
+        MemStack::new(&mut buf),
+        default(),
+    )?;
+    Ok(((0..n).map(|i| s[i]).collect(), u))
+}
+
+/// Lower Cholesky factor of the lower triangle of `a`, faer sequential (see [`sym_evd_seq`]).
+pub(crate) fn cholesky_seq(a: MatRef<'_, f64>) -> Result<Mat<f64>, LltError> {
+    let n = a.nrows();
+    let mut l = a.to_owned();
+    let par = Par::Seq;
+    let mut buf = MemBuffer::new(llt::factor::cholesky_in_place_scratch::<f64>(
+        n,
+        par,
+        default(),
+    ));
+    llt::factor::cholesky_in_place(
+        l.as_mut(),
+        Default::default(),
+        par,
+        MemStack::new(&mut buf),
+        default(),
+    )?;
+    // Only the lower triangle holds the factor.
+    for j in 0..n {
+        for i in 0..j {
+            l[(i, j)] = 0.0;
+        }
+    }
+    Ok(l)
 }
 
 /// Relative asymmetry above which an input is rejected rather than silently symmetrised.
@@ -83,12 +143,10 @@ pub fn generalized_eigh(
             vectors: Mat::zeros(0, 0),
         });
     }
-    let llt = m
-        .llt(Side::Lower)
-        .map_err(|_| CoreError::NotPositiveDefinite {
-            what: "mass matrix M",
-        })?;
-    let l = llt.L();
+    let l = cholesky_seq(m).map_err(|_| CoreError::NotPositiveDefinite {
+        what: "mass matrix M",
+    })?;
+    let l = l.as_ref();
 
     // C = L^-1 K L^-T, formed as L^-1 (L^-1 K)^T using K's symmetry.
     let mut c = k.to_owned();
@@ -98,16 +156,12 @@ pub fn generalized_eigh(
     // Symmetrise away the round-off of the two solves before the symmetric solver reads it.
     let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
 
-    let evd = c
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| CoreError::NoConvergence {
-            what: "symmetric eigen-decomposition",
-            converged: 0,
-            requested: n,
-            iterations: 0,
-        })?;
-    let values: Vec<f64> = (0..n).map(|i| evd.S()[i]).collect();
-    let mut vectors = evd.U().to_owned();
+    let (values, mut vectors) = sym_evd_seq(c.as_ref()).map_err(|_| CoreError::NoConvergence {
+        what: "symmetric eigen-decomposition",
+        converged: 0,
+        requested: n,
+        iterations: 0,
+    })?;
     solve_upper_triangular_in_place(l.transpose(), vectors.as_mut(), Par::Seq);
     Ok(GeneralizedEigen { values, vectors })
 }
@@ -156,14 +210,12 @@ pub fn lowest_dense_shift_invert(
         c.col_as_slice_mut(j).copy_from_slice(&col);
     }
     let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
-    let evd = c
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| CoreError::NoConvergence {
-            what: "symmetric eigen-decomposition",
-            converged: 0,
-            requested: count,
-            iterations: 0,
-        })?;
+    let (_, evd_u) = sym_evd_seq(c.as_ref()).map_err(|_| CoreError::NoConvergence {
+        what: "symmetric eigen-decomposition",
+        converged: 0,
+        requested: count,
+        iterations: 0,
+    })?;
     let mut values: Vec<f64> = Vec::with_capacity(count);
     let mut vectors = Mat::<f64>::zeros(n, count);
     let mut kx = vec![0.0; n];
@@ -171,7 +223,7 @@ pub fn lowest_dense_shift_invert(
     // faer sorts ascending: the largest mu (lowest lambda) are the last columns.
     for j in 0..count {
         let src = n - 1 - j;
-        col.copy_from_slice(evd.U().col(src).try_as_col_major().unwrap().as_slice());
+        col.copy_from_slice(evd_u.col_as_slice(src));
         chol.solve_upper_in_place(&mut col);
         m.mul_vec(&col, &mut mx);
         let xmx: f64 = col.iter().zip(&mx).map(|(a, b)| a * b).sum();

@@ -15,5 +15,7 @@ pub mod shift_invert;
 
 pub use banded::{BandCholesky, SymBand};
 pub use dense::{generalized_eigh, GeneralizedEigen};
-pub use select::{lowest_eigenpairs, EigenOptions, Method, AUTO_DENSE_MAX_DOF};
+pub use select::{
+    lowest_eigenpairs, lowest_eigenpairs_band, EigenOptions, Method, AUTO_DENSE_MAX_DOF,
+};
 pub use shift_invert::{shift_invert_lowest, ShiftInvertEigen, ShiftInvertOptions};

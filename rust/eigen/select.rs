@@ -17,6 +17,14 @@ use crate::error::CoreError;
 /// lies between 240 and 300 dof. This random pencil has a tightly clustered low spectrum (the
 /// worst case for Lanczos: 20-40 restarts); the shell pencils converge in a few restarts, so
 /// 250 errs on the side of dense, which also returns every pair exactly to round-off.
+///
+/// On the shell pencils themselves (`cargo bench --bench shell_harmonic`, the torus of
+/// benches/bench_shell.py, n = 4, 10 modes, machine under load, 2026-12-14; dense /
+/// shift-invert) the crossover is near 90 dof: 0.46 / 1.2 ms at 58 dof, 1.35 / 1.28 at 94,
+/// 2.1 / 1.5 at 118, 4.9 / 1.7 at 178. Lowering the threshold to 100 was tried and kept out:
+/// the rigid-body frequencies of free shells then come out of Lanczos at ~1e-6 of the first
+/// elastic one instead of ~1e-9 (`free_kinked_shell_keeps_rigid_body_modes` fails marginally),
+/// because a Rayleigh quotient resolves lambda = 0 only to round-off times ||K||.
 pub const AUTO_DENSE_MAX_DOF: usize = 250;
 
 /// Which solver [`lowest_eigenpairs`] uses.
@@ -70,13 +78,40 @@ pub fn lowest_eigenpairs(
 ) -> Result<GeneralizedEigen, CoreError> {
     let kb = SymBand::from_dense(k, half_bandwidth, "stiffness matrix K")?;
     let mb = SymBand::from_dense(m, half_bandwidth, "mass matrix M")?;
-    let n = kb.n();
-    if mb.n() != n {
+    if mb.n() != kb.n() {
+        let n = kb.n();
         return Err(CoreError::Shape {
             what: "mass matrix M",
             expected: format!("({n}, {n}) like K"),
             got: format!("({}, {})", m.nrows(), m.ncols()),
         });
+    }
+    lowest_eigenpairs_band(&kb, &mb, count, options)
+}
+
+/// [`lowest_eigenpairs`] of a pencil already in band storage (the shell model assembles
+/// straight into it): no dense matrix is formed unless the dense method runs.
+///
+/// Errors: orders that differ ([`CoreError::Shape`]), NaN/inf ([`CoreError::NotFinite`]),
+/// `count` = 0 or > n ([`CoreError::OutOfRange`]), and those of the chosen solver.
+pub fn lowest_eigenpairs_band(
+    kb: &SymBand,
+    mb: &SymBand,
+    count: usize,
+    options: &EigenOptions,
+) -> Result<GeneralizedEigen, CoreError> {
+    let n = kb.n();
+    if mb.n() != n {
+        return Err(CoreError::Shape {
+            what: "mass matrix M",
+            expected: format!("({n}, {n}) like K"),
+            got: format!("({}, {})", mb.n(), mb.n()),
+        });
+    }
+    for (b, what) in [(kb, "stiffness matrix K"), (mb, "mass matrix M")] {
+        if let Some(index) = b.first_non_finite() {
+            return Err(CoreError::NotFinite { what, index });
+        }
     }
     if count == 0 || count > n {
         return Err(CoreError::OutOfRange {
@@ -91,13 +126,13 @@ pub fn lowest_eigenpairs(
     };
     match method {
         Method::ShiftInvert => {
-            let r = shift_invert_lowest(&kb, &mb, count, &options.shift_invert)?;
+            let r = shift_invert_lowest(kb, mb, count, &options.shift_invert)?;
             Ok(GeneralizedEigen {
                 values: r.values,
                 vectors: r.vectors,
             })
         }
-        _ => lowest_dense_shift_invert(&kb, &mb, count, options.shift_invert.sigma),
+        _ => lowest_dense_shift_invert(kb, mb, count, options.shift_invert.sigma),
     }
 }
 

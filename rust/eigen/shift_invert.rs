@@ -48,14 +48,13 @@
 //!    zero pivot at three nearby tau the count is unavailable and the check is skipped.)
 
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
+use faer::{Accum, Mat, MatMut, MatRef, Par};
 
 use super::banded::{BandCholesky, SymBand};
 use super::dense::generalized_eigh;
 use crate::error::CoreError;
 
-/// Default shift as a fraction of the eigenvalue scale trace(K) / trace(M) (a weighted mean of
-/// the spectrum): sigma = -SHIFT_FRACTION trace(K) / trace(M).
+/// Default shift as a fraction of the eigenvalue scale min_i K_ii / M_ii ([`default_shift`]).
 pub const SHIFT_FRACTION: f64 = 1e-6;
 
 /// Factor by which an automatic shift is moved down when K - sigma M is not positive definite.
@@ -80,9 +79,9 @@ const DEFLATION: f64 = 1e-10;
 /// Options of [`shift_invert_lowest`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShiftInvertOptions {
-    /// The shift. `None` (default): sigma = -1e-6 trace(K) / trace(M) (a small negative value
-    /// scaled to the problem: the pencils have rigid-body modes at lambda = 0 and K may only be
-    /// semi-definite), moved down by factors of 100 (up to 6 tries) while K - sigma M is not
+    /// The shift. `None` (default): sigma = -1e-6 min_i K_ii / M_ii ([`default_shift`]; a
+    /// small negative value scaled to the low end of the spectrum: the pencils have rigid-body
+    /// modes at lambda = 0 and K may only be semi-definite), moved down by factors of 100 (up to 6 tries) while K - sigma M is not
     /// positive definite. `Some(sigma)`: used as given; an error if K - sigma M is not positive
     /// definite ([`CoreError::ShiftNotBelowSpectrum`]).
     pub sigma: Option<f64>,
@@ -344,18 +343,17 @@ fn lanczos(op: &Operator<'_>, n: usize, prm: &LanczosParams) -> Result<Krylov, C
         if j >= (count + p).min(n) {
             // Rayleigh-Ritz on the basis.
             let hs = Mat::from_fn(j, j, |a, b| 0.5 * (h[(a, b)] + h[(b, a)]));
-            let evd = hs
-                .self_adjoint_eigen(Side::Lower)
-                .map_err(|_| CoreError::NoConvergence {
+            let (evd_s, evd_u) =
+                super::dense::sym_evd_seq(hs.as_ref()).map_err(|_| CoreError::NoConvergence {
                     what: "Rayleigh-Ritz eigen-decomposition in shift-invert Lanczos",
                     converged: 0,
                     requested: count,
                     iterations: restarts,
                 })?;
             // Descending order: Ritz pair a is eigenpair j - 1 - a of H.
-            let s = Mat::from_fn(j, j, |r, c| evd.U()[(r, j - 1 - c)]);
+            let s = Mat::from_fn(j, j, |r, c| evd_u[(r, j - 1 - c)]);
             for (a, t) in theta[..j].iter_mut().enumerate() {
-                *t = evd.S()[j - 1 - a];
+                *t = evd_s[j - 1 - a];
             }
             let full = j >= n;
             let at_restart = j >= mmax && !full;
@@ -596,11 +594,28 @@ fn check_options(o: &ShiftInvertOptions) -> Result<(), CoreError> {
     Ok(())
 }
 
-/// The automatic shift: -SHIFT_FRACTION times the eigenvalue scale trace(K) / trace(M) (or
-/// ||K|| / ||M|| when the trace of K is not positive, or 1 when K is zero).
+/// The automatic shift: -SHIFT_FRACTION times the eigenvalue scale min_i K_ii / M_ii (the
+/// Rayleigh quotient of a unit vector, so an upper bound of lambda_1), or trace(K) / trace(M)
+/// when no diagonal ratio is positive, or ||K|| / ||M|| when the trace of K is not positive, or
+/// 1 when K is zero.
+///
+/// Why not the trace ratio alone (a weighted mean of the spectrum): on fine shell meshes it is
+/// dominated by the largest (element-size) eigenvalues, 1e10 times the lowest at 3000 elements
+/// of the benches' torus, and a shift that far below the wanted eigenvalues makes their
+/// mu = 1 / (lambda - sigma) coincide to 1e-4: Lanczos then needs hundreds of restarts (7 s
+/// instead of 0.3 s) or does not converge (10,000 elements). The smallest diagonal ratio
+/// tracks the low end of the spectrum (within 1e4 of lambda_1 there).
 pub fn default_shift(k: &SymBand, m: &SymBand) -> f64 {
-    let (tk, tm) = (k.trace(), m.trace());
-    let mut scale = if tk > 0.0 && tm > 0.0 { tk / tm } else { 0.0 };
+    let diag = (0..k.n())
+        .map(|i| (k.get(i, i), m.get(i, i)))
+        .filter(|&(a, b)| a > 0.0 && b > 0.0)
+        .map(|(a, b)| a / b)
+        .fold(f64::INFINITY, f64::min);
+    let mut scale = diag;
+    if !(scale > 0.0 && scale.is_finite()) {
+        let (tk, tm) = (k.trace(), m.trace());
+        scale = if tk > 0.0 && tm > 0.0 { tk / tm } else { 0.0 };
+    }
     if !(scale > 0.0 && scale.is_finite()) {
         let (nk, nm) = (k.norm_inf(), m.norm_inf());
         scale = if nk > 0.0 && nm > 0.0 { nk / nm } else { 1.0 };
@@ -767,14 +782,21 @@ fn refine(
             mx[(i, a)] = v;
         }
     }
-    let kr_small = x.transpose() * &kx;
-    let mr_small = x.transpose() * &mx;
+    // Products with faer sequential (the `*` operators take its global parallelism, whose
+    // blocking depends on the enclosing rayon pool: sweeps must not depend on the thread count).
+    let mul = |a: MatRef<'_, f64>, b: MatRef<'_, f64>| {
+        let mut c = Mat::<f64>::zeros(a.nrows(), b.ncols());
+        matmul(c.as_mut(), Accum::Replace, a, b, 1.0, Par::Seq);
+        c
+    };
+    let kr_small = mul(x.transpose(), kx.as_ref());
+    let mr_small = mul(x.transpose(), mx.as_ref());
     let sym = |a: &Mat<f64>| Mat::from_fn(count, count, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
     let small = generalized_eigh(sym(&kr_small).as_ref(), sym(&mr_small).as_ref())?;
     let q = &small.vectors;
-    let x = &x * q;
-    let kx = &kx * q;
-    let mx = &mx * q;
+    let x = mul(x.as_ref(), q.as_ref());
+    let kx = mul(kx.as_ref(), q.as_ref());
+    let mx = mul(mx.as_ref(), q.as_ref());
     let mut worst = 0.0_f64;
     let mut verified = 0usize;
     for (a, &lam) in small.values.iter().enumerate() {

@@ -261,6 +261,12 @@ impl Reduction {
         &self.free
     }
 
+    /// Row i of T: the reduced dof (and coefficients) full dof i is made of (empty if fixed).
+    #[inline]
+    pub fn map_row(&self, i: usize) -> &[(usize, f64)] {
+        &self.map[i]
+    }
+
     /// T^T A T.
     pub fn reduce_matrix(&self, a: &Mat<f64>) -> Mat<f64> {
         let mut r = Mat::<f64>::zeros(self.n_reduced, self.n_reduced);

@@ -313,6 +313,17 @@ pub fn element_matrices(
     let fac = circumferential_factor(h.n);
     let c = wall.abd();
     let mass = wall.mass;
+    // Mass density of the rows (w, u, v, phi_s, phi_th): I0 on the displacements, I1 coupling
+    // u with phi_s and v with phi_th, I2 on the rotations (module docs of `element_matrices`).
+    let (i0, i1, i2) = (mass.i0, mass.i1, mass.i2);
+    let nm = if rotary_inertia { 5 } else { 3 };
+    let cm: [[f64; 5]; 5] = [
+        [i0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, i0, 0.0, i1, 0.0],
+        [0.0, 0.0, i0, 0.0, i1],
+        [0.0, i1, 0.0, i2, 0.0],
+        [0.0, 0.0, i1, 0.0, i2],
+    ];
     let mut k = [[0.0; ELEMENT_DOF]; ELEMENT_DOF];
     let mut m = [[0.0; ELEMENT_DOF]; ELEMENT_DOF];
     for (&xi, &wq) in quad.points().iter().zip(quad.weights()) {
@@ -328,33 +339,47 @@ pub fn element_matrices(
             st.bending[2],
         ];
         let dv = wq * len * p.r * fac;
-        // C B, row by row.
+        // K += B^T (dv C B): rank-6 update, the inner loop over 12 contiguous entries (it
+        // vectorises; the former per-term symmetric outer products did not).
         let mut cb = [Row::ZERO; 6];
-        for (i, cbi) in cb.iter_mut().enumerate() {
-            for (j, bj) in b.iter().enumerate() {
-                if c[i][j] != 0.0 {
-                    *cbi = *cbi + *bj * c[i][j];
+        for (ci, cbi) in c.iter().zip(cb.iter_mut()) {
+            for (&cij, bj) in ci.iter().zip(&b) {
+                if cij != 0.0 {
+                    *cbi = *cbi + *bj * (cij * dv);
                 }
             }
         }
-        for (bi, cbi) in b.iter().zip(cb.iter()) {
-            // B^T C B = sum_i b_i^T (C B)_i; symmetric overall, so symmetrise per term.
-            add_outer_sym(&mut k, bi, cbi, 0.5 * dv);
+        add_rank(&mut k, &b, &cb);
+        let rows = [f.w[0], f.u[0], f.v[0], st.phi_s, st.phi_th];
+        let mut dm = [Row::ZERO; 5];
+        for (cmi, dmi) in cm.iter().zip(dm.iter_mut()).take(nm) {
+            for (&cij, rj) in cmi.iter().zip(&rows).take(nm) {
+                if cij != 0.0 {
+                    *dmi = *dmi + *rj * (cij * dv);
+                }
+            }
         }
-        let dm = dv;
-        for fld in [&f.w[0], &f.u[0], &f.v[0]] {
-            add_outer_sym(&mut m, fld, fld, 0.5 * mass.i0 * dm);
-        }
-        if rotary_inertia {
-            add_outer_sym(&mut m, &f.u[0], &st.phi_s, mass.i1 * dm);
-            add_outer_sym(&mut m, &f.v[0], &st.phi_th, mass.i1 * dm);
-            add_outer_sym(&mut m, &st.phi_s, &st.phi_s, 0.5 * mass.i2 * dm);
-            add_outer_sym(&mut m, &st.phi_th, &st.phi_th, 0.5 * mass.i2 * dm);
-        }
+        add_rank(&mut m, &rows[..nm], &dm[..nm]);
     }
+    // Exactly symmetric: keep the upper triangle.
     mirror(&mut k);
     mirror(&mut m);
     ElementMatrices { k, m }
+}
+
+/// a += sum_r x_r^T y_r (the upper triangle is what [`mirror`] keeps; the full rows are
+/// computed because the contiguous inner loop is cheaper than skipping).
+pub(super) fn add_rank(a: &mut Matrix12, x: &[Row], y: &[Row]) {
+    for (xr, yr) in x.iter().zip(y) {
+        for (arow, &xi) in a.iter_mut().zip(&xr.0) {
+            if xi == 0.0 {
+                continue;
+            }
+            for (aij, &yj) in arow.iter_mut().zip(&yr.0) {
+                *aij += xi * yj;
+            }
+        }
+    }
 }
 
 /// Consistent load vector of a uniform pressure `p` acting along the normal (positive along

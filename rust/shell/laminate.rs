@@ -149,6 +149,35 @@ impl Wall {
     /// Errors: no plies, or a ply with non-positive thickness, density or moduli, or an
     /// inadmissible Poisson ratio; then as [`Wall::from_abd`].
     pub fn from_plies(plies: &[Ply]) -> Result<Self, CoreError> {
+        let (a, b, d, mass) = Self::lamination(plies)?;
+        Self::from_abd(a, b, d, mass)
+    }
+
+    /// [`Wall::from_plies`] with the 16/26 terms of [A], [B], [D] set to zero: the
+    /// balanced-orthotropic approximation of an angle-ply laminate (e.g. a tire's +-20 degree
+    /// belt pair, whose A16, A26 cancel but whose B16, B26, D16, D26 do not). Returns the wall
+    /// and the largest dropped term relative to its matrix's largest diagonal entry, so that
+    /// callers can report what the approximation removed.
+    pub fn from_plies_dropping_coupling(plies: &[Ply]) -> Result<(Self, f64), CoreError> {
+        let (mut a, mut b, mut d, mass) = Self::lamination(plies)?;
+        let mut dropped = 0.0_f64;
+        for m in [&mut a, &mut b, &mut d] {
+            let diag = (0..3).fold(0.0_f64, |x, i| x.max(m[i][i].abs()));
+            for (i, j) in [(0, 2), (1, 2), (2, 0), (2, 1)] {
+                if diag > 0.0 {
+                    dropped = dropped.max(m[i][j].abs() / diag);
+                }
+                m[i][j] = 0.0;
+            }
+        }
+        Ok((Self::from_abd(a, b, d, mass)?, dropped))
+    }
+
+    /// The [A], [B], [D] and mass moments of classical lamination theory, unvalidated.
+    #[allow(clippy::type_complexity)]
+    fn lamination(
+        plies: &[Ply],
+    ) -> Result<([[f64; 3]; 3], [[f64; 3]; 3], [[f64; 3]; 3], MassMoments), CoreError> {
         if plies.is_empty() {
             return Err(CoreError::InvalidWall {
                 reason: "no plies".into(),
@@ -187,7 +216,7 @@ impl Wall {
             mass.i2 += p.density * c3;
             z0 = z1;
         }
-        Self::from_abd(a, b, d, mass)
+        Ok((a, b, d, mass))
     }
 
     /// Homogeneous isotropic wall of modulus `e`, Poisson ratio `nu`, thickness `h`, density

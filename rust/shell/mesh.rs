@@ -51,7 +51,8 @@ pub struct Mesh {
     pub kinks: Vec<Kink>,
 }
 
-/// A kinked joint of the mesh: two nodes at one point, tied by the model.
+/// A split joint of the mesh: two nodes at one point, tied by the model (a kink, or a smooth
+/// joint where the curvature or the wall changes: then `angle` is 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Kink {
     pub before: usize,
@@ -65,6 +66,22 @@ impl Mesh {
     /// Errors: a spec list of the wrong length ([`CoreError::Shape`]), zero elements or a
     /// grading ratio that is not finite and positive ([`CoreError::InvalidMesh`]).
     pub fn new(meridian: &Meridian, spec: &[SegmentMesh]) -> Result<Self, CoreError> {
+        Self::with_split_joints(meridian, spec, |_| false)
+    }
+
+    /// [`Mesh::new`], giving a joint two tied nodes (a [`Kink`], of angle 0 when smooth) not
+    /// only where the tangent jumps but also where the meridional curvature jumps or where
+    /// `split(segment)` says so for the joint at the start of `segment` (a change of wall).
+    /// Why: the nodal dof du/ds and dv/ds are shared at a single node, which forces the
+    /// meridional strain du/ds + w/R1 to jump by w times the jump of 1/R1 where the curvature
+    /// jumps (so that even a rigid translation strains the shell there), and forces the strain
+    /// to be continuous where the wall changes (where the exact strain jumps). With two nodes
+    /// u, v, w and beta stay continuous and the derivatives are free on each side.
+    pub fn with_split_joints(
+        meridian: &Meridian,
+        spec: &[SegmentMesh],
+        split: impl Fn(usize) -> bool,
+    ) -> Result<Self, CoreError> {
         if spec.len() != meridian.n_segments() {
             return Err(CoreError::Shape {
                 what: "mesh specification (one entry per meridian segment)",
@@ -91,7 +108,12 @@ impl Mesh {
             }
             let (s0, s1) = meridian.segment_range(zone);
             let angle = meridian.kink(zone);
-            if angle != 0.0 {
+            let curvature_jump = zone > 0 && {
+                let before = meridian.eval_in_segment(zone - 1, s0).inv_r1;
+                let after = meridian.eval_in_segment(zone, s0).inv_r1;
+                (before - after).abs() > 1e-9 * before.abs().max(after.abs())
+            };
+            if angle != 0.0 || curvature_jump || (zone > 0 && split(zone)) {
                 // A second node at the joint, evaluated in this segment.
                 kinks.push(Kink {
                     before: node_s.len() - 1,

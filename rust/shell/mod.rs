@@ -8,13 +8,16 @@
 //! - [`element`]: the 12-dof element, strain-displacement rows, K, M, pressure load.
 //! - [`constraints`]: boundary-condition names, linear constraints, elimination.
 //! - [`assembly`]: global K and M (dense) for one harmonic.
+//! - [`band_assembly`]: the reduced K and M straight into band storage (large models).
 //! - [`model`]: [`ShellModel`] and its [`Modes`] per harmonic, also about a prestressed state.
 //! - [`prestress`]: prestress resultants, initial-stress, follower-pressure and centrifugal
 //!   stiffness.
 //! - [`nonlinear`]: the geometrically nonlinear n = 0 equilibrium (Newton-Raphson, follower
 //!   pressure, centrifugal load), its prestress, and vibration about the deformed state.
+//! - [`sweep`]: many (model, load case, harmonic) solves in parallel, each equilibrium once.
 
 pub mod assembly;
+pub mod band_assembly;
 pub mod constraints;
 pub mod element;
 pub mod geometry;
@@ -24,6 +27,7 @@ pub mod model;
 pub mod nonlinear;
 pub mod prestress;
 pub mod quadrature;
+pub mod sweep;
 
 #[cfg(test)]
 mod nonlinear_validation;
@@ -40,3 +44,4 @@ pub use mesh::{Kink, Mesh, SegmentMesh};
 pub use model::{Component, HarmonicOverride, ModeLabel, Modes, ShellModel};
 pub use nonlinear::{Equilibrium, IncrementRecord, NewtonOptions, Scheme};
 pub use prestress::{Prestress, PrestressMatrices, PrestressTerms, StressResultants};
+pub use sweep::{sweep, SweepOptions, SweepOutput};

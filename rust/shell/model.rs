@@ -2,20 +2,25 @@
 
 use faer::Mat;
 
-use super::assembly::{assemble, assemble_pressure_load, half_bandwidth, GlobalMatrices};
+use super::assembly::{
+    assemble, assemble_pressure_load, check_walls, element_dofs, half_bandwidth, GlobalMatrices,
+};
+use super::band_assembly::{reduced_half_bandwidth, symmetrise, ReducedBand};
 use super::constraints::{BoundaryCondition, ConstraintRow, Dof, LinearConstraint, Reduction};
 use super::element::{
-    element_mask, field_rows, ElementOptions, Family, Harmonic, ELEMENT_DOF, NODE_DOF,
+    element_mask, element_matrices, field_rows, ElementMatrices, ElementOptions, Family, Harmonic,
+    ELEMENT_DOF, NODE_DOF,
 };
 use super::geometry::{Meridian, MeridianPoint};
 use super::laminate::Wall;
-use super::mesh::{Mesh, SegmentMesh};
+use super::mesh::{Mesh, MeshElement, SegmentMesh};
 use super::prestress::{
-    assemble_centrifugal_load, assemble_prestress, check_loads, recover_resultants, Prestress,
+    assemble_centrifugal_load, assemble_prestress, check_loads, element_centrifugal_softening,
+    element_initial_stress, element_load_stiffness, recover_resultants, Prestress,
     PrestressMatrices, PrestressTerms, StressResultants,
 };
 use super::quadrature::{GaussLegendre, MAX_POINTS};
-use crate::eigen::{lowest_eigenpairs, EigenOptions, SymBand};
+use crate::eigen::{lowest_eigenpairs, lowest_eigenpairs_band, EigenOptions, SymBand};
 use crate::error::CoreError;
 
 /// Meridian, walls (one per segment: the zones), mesh, boundary conditions, user constraints.
@@ -167,7 +172,8 @@ impl ShellModel {
                 got: format!("{} walls", zones.len()),
             });
         }
-        let mesh = Mesh::new(&meridian, mesh_spec)?;
+        let mesh =
+            Mesh::with_split_joints(&meridian, mesh_spec, |seg| zones[seg] != zones[seg - 1])?;
         check_nodes(mesh.n_nodes(), &bcs, &constraints)?;
         let loaded_zones = vec![true; zones.len()];
         Ok(Self {
@@ -378,10 +384,84 @@ impl ShellModel {
     ) -> Result<Modes, CoreError> {
         let h = Harmonic { n, family };
         let red = self.reduction_for_modes(h, k)?;
+        let (kb, mb) = self.assemble_reduced_band(h, &red, |_, _, _| Ok(()))?;
+        self.modes_of_band(h, &red, &kb, &mb, k, solver)
+    }
+
+    /// [`ShellModel::modes_with`] through the dense global matrices and the dense reduction
+    /// T^T K T (O(dof^2) memory): the reference the band assembly is tested against.
+    pub fn modes_with_dense_assembly(
+        &self,
+        n: u32,
+        family: Family,
+        k: usize,
+        solver: &EigenOptions,
+    ) -> Result<Modes, CoreError> {
+        let h = Harmonic { n, family };
+        let red = self.reduction_for_modes(h, k)?;
         let g = self.assemble(h)?;
         let kr = red.reduce_matrix(&g.k);
         let mr = red.reduce_matrix(&g.m);
         self.modes_of_pencil(h, &red, &kr, &mr, k, solver)
+    }
+
+    /// Reduced K and M of harmonic `h` assembled element by element straight into band
+    /// storage ([`super::band_assembly`]). `element(ie, el, em)` may change each element's
+    /// matrices first (add prestress terms, replace K by the deformed stiffness, read M); the
+    /// stiffness is then symmetrised (its antisymmetric part, e.g. of the follower-pressure
+    /// stiffness at a free edge, is dropped as in [`ShellModel::modes_prestressed`]).
+    pub(super) fn assemble_reduced_band(
+        &self,
+        h: Harmonic,
+        red: &Reduction,
+        mut element: impl FnMut(usize, &MeshElement, &mut ElementMatrices) -> Result<(), CoreError>,
+    ) -> Result<(SymBand, SymBand), CoreError> {
+        check_walls(&self.meridian, &self.zones)?;
+        let quad = GaussLegendre::new(self.options.gauss_points)?;
+        let hb = reduced_half_bandwidth(red, &self.mesh);
+        let mut kb = ReducedBand::new(red, hb);
+        let mut mb = ReducedBand::new(red, hb);
+        for (ie, el) in self.mesh.elements.iter().enumerate() {
+            let mut em = element_matrices(
+                &self.meridian,
+                el,
+                &self.zones[el.zone],
+                h,
+                &quad,
+                self.options.rotary_inertia,
+            );
+            element(ie, el, &mut em)?;
+            symmetrise(&mut em.k);
+            let dofs = element_dofs(el.nodes);
+            kb.add_symmetric(&dofs, &em.k);
+            mb.add_symmetric(&dofs, &em.m);
+        }
+        Ok((kb.into_band(), mb.into_band()))
+    }
+
+    /// Reduced K and M of a harmonic in band storage, with the reduction (the matrices of
+    /// [`ShellModel::reduced_matrices`] without forming any dense matrix).
+    pub fn reduced_band_matrices(
+        &self,
+        h: Harmonic,
+    ) -> Result<(SymBand, SymBand, Reduction), CoreError> {
+        let red = self.reduction(h)?;
+        let (kb, mb) = self.assemble_reduced_band(h, &red, |_, _, _| Ok(()))?;
+        Ok((kb, mb, red))
+    }
+
+    /// The lowest `k` modes of the reduced band pencil (kb, mb) of harmonic `h`.
+    pub(super) fn modes_of_band(
+        &self,
+        h: Harmonic,
+        red: &Reduction,
+        kb: &SymBand,
+        mb: &SymBand,
+        k: usize,
+        solver: &EigenOptions,
+    ) -> Result<Modes, CoreError> {
+        let eig = lowest_eigenpairs_band(kb, mb, k, solver)?;
+        self.modes_from_eigen(h, red, eig, k, kb.half_bandwidth().max(mb.half_bandwidth()))
     }
 
     /// The lowest `k` modes of the reduced pencil (kr, mr) of harmonic `h`.
@@ -396,16 +476,22 @@ impl ShellModel {
     ) -> Result<Modes, CoreError> {
         let hb = half_bandwidth(&[kr, mr]);
         let eig = lowest_eigenpairs(kr.as_ref(), mr.as_ref(), hb, k, solver)?;
-        let mut eigenvalues = Vec::with_capacity(k);
-        let mut shapes = Vec::with_capacity(k);
-        let mut labels = Vec::with_capacity(k);
-        for j in 0..k {
-            let y: Vec<f64> = (0..red.n_reduced()).map(|i| eig.vectors[(i, j)]).collect();
-            let x = red.expand(&y);
-            labels.push(self.label(h, &x)?);
-            eigenvalues.push(eig.values[j]);
-            shapes.push(x);
-        }
+        self.modes_from_eigen(h, red, eig, k, hb)
+    }
+
+    fn modes_from_eigen(
+        &self,
+        h: Harmonic,
+        red: &Reduction,
+        eig: crate::eigen::GeneralizedEigen,
+        k: usize,
+        hb: usize,
+    ) -> Result<Modes, CoreError> {
+        let shapes: Vec<Vec<f64>> = (0..k)
+            .map(|j| red.expand(eig.vectors.col_as_slice(j)))
+            .collect();
+        let labels = self.labels(h, &shapes)?;
+        let eigenvalues: Vec<f64> = eig.values[..k].to_vec();
         let frequencies_hz = eigenvalues
             .iter()
             .map(|&l: &f64| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
@@ -426,51 +512,67 @@ impl ShellModel {
 
     /// Mass-weighted component shares and half-wave counts of a full dof vector.
     pub fn label(&self, h: Harmonic, x: &[f64]) -> Result<ModeLabel, CoreError> {
+        Ok(self.labels(h, std::slice::from_ref(&x.to_vec()))?[0])
+    }
+
+    /// [`ShellModel::label`] of several vectors, sharing the geometry and field rows of each
+    /// Gauss point between them (the geometry, not the dot products, is the cost).
+    pub fn labels(&self, h: Harmonic, xs: &[Vec<f64>]) -> Result<Vec<ModeLabel>, CoreError> {
         let quad = GaussLegendre::new(self.options.gauss_points)?;
         let mask = element_mask(h);
-        let mut e = [0.0_f64; 3];
+        let mut e = vec![[0.0_f64; 3]; xs.len()];
         for el in &self.mesh.elements {
             let len = el.s[1] - el.s[0];
             let k1 = [
                 self.meridian.eval_in_segment(el.zone, el.s[0]).inv_r1,
                 self.meridian.eval_in_segment(el.zone, el.s[1]).inv_r1,
             ];
-            let q: [f64; ELEMENT_DOF] =
-                std::array::from_fn(|i| x[NODE_DOF * el.nodes[i / NODE_DOF] + i % NODE_DOF]);
+            let dofs = element_dofs(el.nodes);
             let i0 = self.zones[el.zone].mass.i0;
             for (&xi, &wq) in quad.points().iter().zip(quad.weights()) {
                 let p = self.meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
                 let f = field_rows(xi, len, k1, &mask);
                 let dv = wq * len * p.r * i0;
-                e[0] += dv * f.w[0].dot(&q).powi(2);
-                e[1] += dv * f.u[0].dot(&q).powi(2);
-                e[2] += dv * f.v[0].dot(&q).powi(2);
+                for (x, ex) in xs.iter().zip(e.iter_mut()) {
+                    let q: [f64; ELEMENT_DOF] = dofs.map(|g| x[g]);
+                    ex[0] += dv * f.w[0].dot(&q).powi(2);
+                    ex[1] += dv * f.u[0].dot(&q).powi(2);
+                    ex[2] += dv * f.v[0].dot(&q).powi(2);
+                }
             }
         }
-        let total: f64 = e.iter().sum();
-        let shares = if total > 0.0 {
-            [e[0] / total, e[1] / total, e[2] / total]
-        } else {
-            [0.0; 3]
-        };
-        let dominant = if shares[0] >= shares[1] && shares[0] >= shares[2] {
-            Component::W
-        } else if shares[1] >= shares[2] {
-            Component::U
-        } else {
-            Component::V
-        };
-        let nodal = |d: Dof| -> Vec<f64> {
-            (0..self.mesh.n_nodes())
-                .map(|i| x[NODE_DOF * i + d.index()])
-                .collect()
-        };
-        Ok(ModeLabel {
-            dominant,
-            shares,
-            half_waves_w: half_waves(&nodal(Dof::W)),
-            half_waves_v: half_waves(&nodal(Dof::V)),
-        })
+        let mut out = Vec::with_capacity(xs.len());
+        let mut nodal = vec![0.0; self.mesh.n_nodes()];
+        for (x, e) in xs.iter().zip(&e) {
+            let total: f64 = e.iter().sum();
+            let shares = if total > 0.0 {
+                [e[0] / total, e[1] / total, e[2] / total]
+            } else {
+                [0.0; 3]
+            };
+            let dominant = if shares[0] >= shares[1] && shares[0] >= shares[2] {
+                Component::W
+            } else if shares[1] >= shares[2] {
+                Component::U
+            } else {
+                Component::V
+            };
+            let mut waves = |d: Dof| {
+                for (i, v) in nodal.iter_mut().enumerate() {
+                    *v = x[NODE_DOF * i + d.index()];
+                }
+                half_waves(&nodal)
+            };
+            let half_waves_w = waves(Dof::W);
+            let half_waves_v = waves(Dof::V);
+            out.push(ModeLabel {
+                dominant,
+                shares,
+                half_waves_w,
+                half_waves_v,
+            });
+        }
+        Ok(out)
     }
 
     /// Reduced K and M of a harmonic (for solvers other than the dense one).
@@ -589,14 +691,37 @@ impl ShellModel {
         let tt = red.expand(&y);
         let tmax = t.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         let free_axially = tt.iter().zip(&t).all(|(a, b)| (a - b).abs() <= 1e-9 * tmax);
-        let g = self.assemble(h)?;
-        let mut kr = red.reduce_matrix(&g.k);
         if free_axially {
             self.check_axial_balance(pressure)?;
+        }
+        // K in band storage and, for the free shell, M t accumulated element by element.
+        let mut mfull = vec![0.0; if free_axially { t.len() } else { 0 }];
+        let (kb, _) = self.assemble_reduced_band(h, &red, |_, el, em| {
+            if free_axially {
+                let dofs = element_dofs(el.nodes);
+                for (a, &ga) in dofs.iter().enumerate() {
+                    mfull[ga] += dofs
+                        .iter()
+                        .enumerate()
+                        .map(|(b, &gb)| em.m[a][b] * t[gb])
+                        .sum::<f64>();
+                }
+            }
+            Ok(())
+        })?;
+        let what = "static stiffness of the n = 0 problem (a mechanism is left)";
+        if !free_axially {
+            let chol = kb
+                .try_cholesky()
+                .map_err(|_| CoreError::NotPositiveDefinite { what })?;
+            let mut y = red.reduce_vector(&f);
+            chol.solve_in_place(&mut y);
+            return Ok(red.expand(&y));
+        }
+        let mut kr = kb.to_dense();
+        {
             // t^T M d = 0 through the rank-one term c m m^T, m = T^T M t (module docs of
             // `static_solve`).
-            let mt = &g.m * Mat::from_fn(t.len(), 1, |i, _| t[i]);
-            let mfull: Vec<f64> = (0..t.len()).map(|i| mt[(i, 0)]).collect();
             let m = red.reduce_vector(&mfull);
             let kmax = (0..kr.nrows()).fold(0.0_f64, |a, i| a.max(kr[(i, i)].abs()));
             let mmax = m.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
@@ -610,7 +735,6 @@ impl ShellModel {
             }
         }
         let hb = half_bandwidth(&[&kr]);
-        let what = "static stiffness of the n = 0 problem (a mechanism is left)";
         let chol = SymBand::from_dense(kr.as_ref(), hb, what)?
             .try_cholesky()
             .map_err(|_| CoreError::NotPositiveDefinite { what })?;
@@ -719,6 +843,71 @@ impl ShellModel {
     ) -> Result<Modes, CoreError> {
         let h = Harmonic { n, family };
         let red = self.reduction_for_modes(h, k)?;
+        let (kb, mb) = self.prestressed_band(h, &red, prestress, terms)?;
+        self.modes_of_band(h, &red, &kb, &mb, k, solver)
+    }
+
+    /// Reduced K + K_sigma + K_p + K_Omega (symmetrised) and M of harmonic `h` about
+    /// `prestress`, in band storage.
+    pub(super) fn prestressed_band(
+        &self,
+        h: Harmonic,
+        red: &Reduction,
+        prestress: &Prestress,
+        terms: PrestressTerms,
+    ) -> Result<(SymBand, SymBand), CoreError> {
+        let gp = self.options.gauss_points;
+        prestress.check(&self.mesh, gp)?;
+        let quad = GaussLegendre::new(gp)?;
+        self.assemble_reduced_band(h, red, |ie, el, em| {
+            let mut add = |ke: &[[f64; ELEMENT_DOF]; ELEMENT_DOF]| {
+                for (a, b) in em.k.iter_mut().zip(ke) {
+                    for (x, y) in a.iter_mut().zip(b) {
+                        *x += y;
+                    }
+                }
+            };
+            if terms.initial_stress {
+                let res = &prestress.resultants[ie * gp..(ie + 1) * gp];
+                add(&element_initial_stress(&self.meridian, el, h, &quad, res));
+            }
+            if terms.load_stiffness && self.loaded_zones[el.zone] {
+                add(&element_load_stiffness(
+                    &self.meridian,
+                    el,
+                    h,
+                    prestress.pressure,
+                    &quad,
+                ));
+            }
+            if terms.centrifugal {
+                add(&element_centrifugal_softening(
+                    &self.meridian,
+                    el,
+                    &self.zones[el.zone],
+                    h,
+                    prestress.omega,
+                    &quad,
+                ));
+            }
+            Ok(())
+        })
+    }
+
+    /// [`ShellModel::modes_prestressed_with`] through the dense global matrices (the reference
+    /// of the band assembly in tests).
+    #[allow(clippy::too_many_arguments)]
+    pub fn modes_prestressed_dense_assembly(
+        &self,
+        n: u32,
+        family: Family,
+        k: usize,
+        prestress: &Prestress,
+        terms: PrestressTerms,
+        solver: &EigenOptions,
+    ) -> Result<Modes, CoreError> {
+        let h = Harmonic { n, family };
+        let red = self.reduction_for_modes(h, k)?;
         let g = self.assemble(h)?;
         let ps = self.prestress_matrices(h, prestress, terms)?;
         let kt = &g.k + &ps.sum();
@@ -752,7 +941,7 @@ mod tests {
         let wall = Wall::isotropic(e, 0.3, h, 7850.0).unwrap();
         let model = ShellModel::new(
             meridian,
-            vec![wall.clone(), wall],
+            vec![wall, wall],
             &[SegmentMesh::uniform(40), SegmentMesh::uniform(40)],
             vec![],
             vec![],

@@ -437,8 +437,10 @@ impl ShellModel {
         self.check_axial_balance(pressure)?;
         let g = self.assemble(N0_COSINE)?;
         let kr = red.reduce_matrix(&g.k);
-        let mt = &g.m * Mat::from_fn(t.len(), 1, |i, _| t[i]);
-        let mfull: Vec<f64> = (0..t.len()).map(|i| mt[(i, 0)]).collect();
+        // M t by hand: faer's `*` would take its global (rayon) parallelism.
+        let mfull: Vec<f64> = (0..t.len())
+            .map(|i| (0..t.len()).map(|j| g.m[(i, j)] * t[j]).sum())
+            .collect();
         let m = red.reduce_vector(&mfull);
         let kmax = (0..kr.nrows()).fold(0.0_f64, |a, i| a.max(kr[(i, i)].abs()));
         let mmax = m.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
@@ -759,15 +761,16 @@ pub fn element_deformed_stiffness(
             st.bending[2],
         ];
         let dv = wq * len * p.r * fac;
-        for (bi, ci) in bt.iter().zip(&c) {
-            let mut cb = Row::ZERO;
-            for (bj, &cij) in bt.iter().zip(ci) {
+        // The kernel of `element_matrices` (so at q0 = 0 the two agree bit for bit).
+        let mut cb = [Row::ZERO; 6];
+        for (ci, cbi) in c.iter().zip(cb.iter_mut()) {
+            for (&cij, bj) in ci.iter().zip(&bt) {
                 if cij != 0.0 {
-                    cb = cb + *bj * cij;
+                    *cbi = *cbi + *bj * (cij * dv);
                 }
             }
-            add_outer_sym(&mut km, bi, &cb, 0.5 * dv);
         }
+        super::element::add_rank(&mut km, &bt, &cb);
         if pressure != 0.0 {
             let cp = -pressure * dv;
             let (a, b) = (1.0 + e_s0, phi0);
@@ -813,6 +816,78 @@ impl ShellModel {
             return Err(CoreError::Shape {
                 what: "prestress displacement (for the deformed geometry)",
                 expected: format!("{nd} dof"),
+                got: format!("{} dof", prestress.displacement.len()),
+            });
+        }
+        let red = self.reduction_for_modes(h, k)?;
+        let terms = super::prestress::PrestressTerms {
+            initial_stress: true,
+            load_stiffness: false,
+            centrifugal: true,
+        };
+        let gp = self.options.gauss_points;
+        prestress.check(&self.mesh, gp)?;
+        let quad = GaussLegendre::new(gp)?;
+        // K_sigma + K_Omega per element, then the deformed stiffness in place of the linear K.
+        let (kb, mb) = self.assemble_reduced_band(h, &red, |ie, el, em| {
+            let res = &prestress.resultants[ie * gp..(ie + 1) * gp];
+            let dofs = element_dofs(el.nodes);
+            let q0: [f64; ELEMENT_DOF] = dofs.map(|i| prestress.displacement[i]);
+            em.k = element_deformed_stiffness(
+                &self.meridian,
+                el,
+                &self.zones[el.zone],
+                h,
+                &quad,
+                &q0,
+                if self.loaded_zones[el.zone] {
+                    prestress.pressure
+                } else {
+                    0.0
+                },
+            );
+            let extra = [
+                terms.initial_stress.then(|| {
+                    super::prestress::element_initial_stress(&self.meridian, el, h, &quad, res)
+                }),
+                terms.centrifugal.then(|| {
+                    super::prestress::element_centrifugal_softening(
+                        &self.meridian,
+                        el,
+                        &self.zones[el.zone],
+                        h,
+                        prestress.omega,
+                        &quad,
+                    )
+                }),
+            ];
+            for ke in extra.iter().flatten() {
+                for (a, b) in em.k.iter_mut().zip(ke) {
+                    for (x, y) in a.iter_mut().zip(b) {
+                        *x += y;
+                    }
+                }
+            }
+            Ok(())
+        })?;
+        self.modes_of_band(h, &red, &kb, &mb, k, solver)
+    }
+
+    /// [`ShellModel::modes_deformed`] through the dense global matrices (the reference of the
+    /// band assembly in tests).
+    pub fn modes_deformed_dense_assembly(
+        &self,
+        n: u32,
+        family: Family,
+        k: usize,
+        prestress: &Prestress,
+        solver: &crate::eigen::EigenOptions,
+    ) -> Result<super::model::Modes, CoreError> {
+        let h = Harmonic { n, family };
+        if prestress.displacement.len() != self.n_dof() {
+            return Err(CoreError::Shape {
+                what: "prestress displacement (for the deformed geometry)",
+                expected: format!("{} dof", self.n_dof()),
                 got: format!("{} dof", prestress.displacement.len()),
             });
         }
