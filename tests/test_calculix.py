@@ -160,8 +160,11 @@ def test_mesh_on_geometry_and_normal_orientation():
         ids = mesh.row_nodes(row) - 1
         d = np.hypot(r[ids] - arc.centre[0], xyz[ids, 2] - arc.centre[1])
         assert np.allclose(d, math.dist(arc.start, arc.centre), rtol=0, atol=1e-14)
-    # tirefe's nodes (element ends) are mesh rows 0, 2, 4, ...
+    # tirefe's nodes (element ends) are mesh rows 0, 2, 4, ... (the line-to-arc joint, where
+    # the curvature jumps, has two tied tirefe nodes at one point: keep one)
     nodes = model.nodes
+    keep = np.r_[True, np.diff(nodes["s"]) > 0]
+    nodes = {k: nodes[k][keep] for k in ("r", "z", "psi")}
     assert np.allclose(mesh.row_r[0::2], nodes["r"], atol=1e-14)
     assert np.allclose(mesh.row_z[0::2], nodes["z"], atol=1e-14)
     dpsi = np.angle(np.exp(1j * (mesh.row_psi[0::2] - nodes["psi"])))

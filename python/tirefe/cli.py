@@ -4,6 +4,12 @@
 parameters to Table 1 and prints the model beside the paper with the deviation. Give your own
 parameters with ``--ring``, tire data with ``--tire``, or your own measured frequencies with
 ``--fit FILE.csv``. ``--json`` writes the same machine-readably, ``--plot DIR`` the figures.
+
+``tirefe example`` runs the paper's example end to end on the reference P185/80R13: Table 1
+(ring model) and Table 2 (shell model, fixed and movable wheel) beside the paper, the wheel's
+effect, the mesh convergence, the equivalent ring, and Figures 6-10 with ``--plot DIR``.
+``tirefe solve FILE.toml`` solves any tire file (``--json``, ``--csv``, ``--plot DIR``);
+``tirefe sweep FILE.toml --pressure 100e3:300e3:5 --n 0:30`` sweeps it (``--set``, ``--dask``).
 """
 
 from __future__ import annotations
@@ -234,6 +240,218 @@ def _cmd_ring(args: argparse.Namespace) -> int:
     return 0
 
 
+class _Progress:
+    """Stage messages on stderr with the time each stage took (long runs say what they do)."""
+
+    def __init__(self, quiet: bool = False) -> None:
+        import time
+
+        self._time = time.perf_counter
+        self._quiet = quiet
+        self._t0 = self._time()
+
+    def __call__(self, message: str) -> None:
+        if not self._quiet:
+            print(f"[{self._time() - self._t0:6.1f} s] {message}", file=sys.stderr, flush=True)
+
+
+def _cmd_example(args: argparse.Namespace) -> int:
+    from . import paper_example as pe
+    from .data import load_tire
+
+    say = _Progress(args.json == "-")
+    say("Table 1: fitting the ring to the paper's ring frequencies")
+    meas = table1_measurements()
+    fit = fit_ring(
+        meas, R=TABLE1_RING_RADIUS, b=TABLE1_BELT_WIDTH, M=paper_wheel_mass(), n_starts=args.starts
+    )
+    ring = ring_comparison(fit.parameters, "consistent")
+    tire = load_tire("P185/80R13")
+    say(
+        f"Table 2: shell model of the {tire.name} tire-wheel unit at {tire.pressure:.0f} Pa, "
+        "fixed and movable wheel (nonlinear inflated equilibrium)"
+    )
+    t2 = pe.table2(tire)
+    say("mesh convergence (every zone's elements x 1, 2, 4, 8)")
+    conv = pe.convergence(tire)
+    say("equivalent ring parameters fitted to the shell model's frequencies")
+    eq = pe.equivalent_ring(tire)
+    data = {
+        "table1": ring,
+        "table2": {k: v for k, v in t2.items() if k not in ("fixed", "movable")},
+        "convergence": [
+            {
+                "scale": r["scale"],
+                "elements_half_section": r["elements_half_section"],
+                "max_change_vs_finest": r["max_change_vs_finest"],
+            }
+            for r in conv["rows"]
+        ],
+        "equivalent_ring": {
+            "parameters": eq["fit"].parameters.to_dict(),
+            "rms_relative_residual": eq["fit"].rms_relative_residual,
+            "max_abs_relative_residual": eq["fit"].max_abs_relative_residual,
+        },
+    }
+    if args.json:
+        text = json.dumps(data, indent=2, allow_nan=True)
+        if args.json == "-":
+            print(text)
+        else:
+            Path(args.json).write_text(text + "\n", encoding="utf-8")
+    if args.json != "-":
+        _print_comparison(ring, fit)
+        _print_table2(t2, conv, eq)
+    if args.plot:
+        from .plot import ring_figures, tire_figures
+
+        say("frequency against pressure (100 to 300 kPa) for the figures")
+        sweep = pe.pressure_sweep(tire, [100e3, 150e3, 206.7e3, 250e3, 300e3])
+        paths = ring_figures(fit.parameters, args.plot)
+        paths += tire_figures(t2, fit.parameters, args.plot, pressure_sweep=sweep)
+        for path in paths:
+            print(f"wrote {path}", file=sys.stderr if args.json == "-" else sys.stdout)
+    say("done")
+    return 0
+
+
+def _print_table2(t2: dict[str, Any], conv: dict[str, Any], eq: dict[str, Any]) -> None:
+    print(f"\nTable 2, shell model, {t2['tire']} at {t2['pressure_pa']:.0f} Pa, fixed wheel (Hz)")
+    print("  n | transverse mw = 3: model  paper    dev | tangential mv = 1: model  paper    dev")
+    by = {(r["family"], r["n"]): r for r in t2["rows"]}
+    for n in sorted({r["n"] for r in t2["rows"]}):
+        cells = []
+        for fam in ("transverse", "tangential"):
+            r = by[(fam, n)]
+            cells.append(
+                f"{r['model_hz']:20.1f} {r['paper_hz']:6.0f} {100 * r['deviation']:+6.1f}%"
+            )
+        print(f" {n:2d} |{cells[0]} |{cells[1]}")
+    print(f"  largest deviation {100 * t2['max_abs_deviation']:.1f} %")
+    first = [f for f in t2["movable_n1_hz"][:2]]
+    print(
+        f"\nmovable wheel, n = 1: {first[0]:.2f} Hz (rigid translation) and "
+        f"{t2['movable_raised_n1_hz']:.1f} Hz (wheel against the tire); fixed wheel: "
+        f"{t2['fixed_n1_hz'][0]:.1f} Hz; paper: "
+        + " and ".join(f"{f:g}" for f in t2["paper_movable_n1_hz"])
+        + " Hz"
+    )
+    eff = t2["wheel_effect"]
+    print(
+        f"freeing the wheel changes the modes at n != 1 by at most {eff['n != 1']:.1e} "
+        f"(relative), at n = 1 by up to {100 * eff['n = 1']:.0f} %"
+    )
+    print("\nmesh convergence of Table 2 (half section: tire elements + wheel element)")
+    for r in conv["rows"]:
+        print(
+            f"  {r['elements_half_section']:4d} elements: largest change against the finest "
+            f"mesh {100 * r['max_change_vs_finest']:.3f} %"
+        )
+    f = eq["fit"]
+    p = f.parameters
+    print(
+        "\nequivalent ring fitted to the shell's n = 0..8 frequencies (R = "
+        f"{p.R:.3f} m, b = {p.b:.3f} m, rho h = {p.rho_h:.2f} kg/m^2): "
+        f"k_w = {p.k_w:.3g} N/m^3, k_v = {p.k_v:.3g} N/m^3, D = {p.D:.3g} N m, "
+        f"K = {p.K:.3g} N/m, N = {p.N:.3g} N/m; rms deviation "
+        f"{100 * f.rms_relative_residual:.1f} %, max {100 * f.max_abs_relative_residual:.1f} %"
+    )
+
+
+def _cmd_solve(args: argparse.Namespace) -> int:
+    from .tire import Tire
+
+    say = _Progress(args.json == "-")
+    tire = Tire.from_toml(args.file)
+    from .tire_sweep import parse_harmonics
+
+    ns = parse_harmonics(args.n)
+    say(
+        f"{tire.name}: {args.section} section, {args.wheel} wheel, n = {ns[0]}..{ns[-1]}, "
+        f"{tire.pressure:.0f} Pa, {tire.speed:g} rad/s"
+    )
+    res = tire.modes(
+        n=ns, k=args.k, wheel=args.wheel, section=args.section, equilibrium=args.equilibrium
+    )
+    records = res.to_records()
+    if args.csv:
+        with open(args.csv, "w", newline="", encoding="utf-8") as fh:
+            writer = csv.DictWriter(fh, fieldnames=list(records[0]))
+            writer.writeheader()
+            writer.writerows(records)
+    if args.json:
+        data = {
+            "tire": tire.name,
+            "source": tire.source,
+            "pressure_pa": tire.pressure,
+            "speed_rad_s": tire.speed,
+            "section": args.section,
+            "modes": records,
+        }
+        text = json.dumps(data, indent=2)
+        if args.json == "-":
+            print(text)
+        else:
+            Path(args.json).write_text(text + "\n", encoding="utf-8")
+    if args.json != "-":
+        print(
+            f"{tire.name} ({tire.source}): {tire.pressure:.0f} Pa, {tire.speed:g} rad/s, "
+            f"{args.wheel} wheel, {args.section} section"
+        )
+        print("   n  fam  frequencies (Hz) [dominant mw mv]")
+        for i, (n, fam) in enumerate(zip(res.harmonics, res.families)):
+            cells = " ".join(
+                f"{f:7.1f}[{d}{a}{b}]"
+                for f, d, a, b in zip(res.frequencies_hz[i], res.dominant[i], res.mw[i], res.mv[i])
+            )
+            print(f"  {n:2d}  {fam}  {cells}")
+    if args.plot:
+        from .plot import _pyplot, shell_frequencies
+
+        plt = _pyplot()
+        out = Path(args.plot)
+        out.mkdir(parents=True, exist_ok=True)
+        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        shell_frequencies(res.shell, ax=ax, label=tire.name)
+        path = out / "frequencies.png"
+        fig.savefig(path, dpi=120, bbox_inches="tight")
+        plt.close(fig)
+        print(f"wrote {path}", file=sys.stderr if args.json == "-" else sys.stdout)
+    say("done")
+    return 0
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .tire import Tire
+    from .tire_sweep import design_grid, parse_design, parse_harmonics, parse_range, sweep_tire
+
+    tire = Tire.from_toml(args.file)
+    pressures = parse_range(args.pressure, "--pressure") if args.pressure else None
+    speeds = parse_range(args.speed, "--speed") if args.speed else None
+    designs = design_grid([parse_design(t) for t in args.set or []])
+    res = sweep_tire(
+        tire,
+        pressures=pressures,
+        speeds=speeds,
+        harmonics=parse_harmonics(args.n),
+        k=args.k,
+        designs=designs,
+        wheel=args.wheel,
+        section=args.section,
+        equilibrium=args.equilibrium,
+        threads=args.threads,
+        scheduler=args.dask,
+        progress=not args.quiet,
+    )
+    shape = "x".join(str(s) for s in res.frequencies_hz.shape)
+    if args.out:
+        res.save(args.out)
+        print(f"wrote {args.out}: {shape} (designs x pressures x speeds x rows x modes)")
+    else:
+        res.to_dataframe().to_csv(sys.stdout, index=False)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``tirefe`` command."""
     parser = argparse.ArgumentParser(
@@ -286,6 +504,68 @@ def build_parser() -> argparse.ArgumentParser:
     ring.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
     ring.add_argument("--plot", metavar="DIR", help="write Figures 6-9 as PNG files to DIR")
     ring.set_defaults(func=_cmd_ring)
+
+    ex = sub.add_parser(
+        "example",
+        help="the paper's example end to end on the reference P185/80R13",
+        description="Tables 1 and 2 of Kung, Soedel & Yang (1986) beside the paper, the "
+        "wheel's effect, mesh convergence, the equivalent ring; Figures 6-10 with --plot.",
+    )
+    ex.add_argument("--plot", metavar="DIR", help="write Figures 6-10 as PNG files to DIR")
+    ex.add_argument("--json", metavar="FILE", help="write the results as JSON ('-': stdout)")
+    ex.add_argument("--starts", type=int, default=24, help="starting points of the ring fit")
+    ex.set_defaults(func=_cmd_example)
+
+    so = sub.add_parser(
+        "solve",
+        help="free vibration of a tire file (TOML)",
+        description="Modes of the tire-wheel unit defined by a tire file, about its inflated "
+        "(and rotating) state. SI units; frequencies in Hz.",
+    )
+    so.add_argument("file", help="tire definition (TOML); see python/tirefe/data/*.toml")
+    so.add_argument("--n", default="0:8", help="harmonics: 0:8, 1,2,5 or 3 (default 0:8)")
+    so.add_argument("--k", type=int, default=10, help="modes per harmonic (default 10)")
+    so.add_argument("--wheel", choices=("fixed", "movable", "movable_rotating"), default="fixed")
+    so.add_argument("--section", choices=("full", "half"), default="full")
+    so.add_argument("--equilibrium", choices=("linear", "nonlinear"), default="nonlinear")
+    so.add_argument("--json", metavar="FILE", help="write the modes as JSON ('-': stdout)")
+    so.add_argument("--csv", metavar="FILE", help="write the modes as CSV")
+    so.add_argument("--plot", metavar="DIR", help="write a frequency-against-n figure to DIR")
+    so.set_defaults(func=_cmd_solve)
+
+    sw = sub.add_parser(
+        "sweep",
+        help="sweep a tire file over pressures, speeds, harmonics and design changes",
+        description="Modes of a tire file over a grid, in parallel (Rust, rayon) or on a Dask "
+        "cluster. Ranges: START:STOP:COUNT (inclusive), comma lists or one number; SI units.",
+    )
+    sw.add_argument("file", help="tire definition (TOML)")
+    sw.add_argument("--pressure", help="inflation pressures, Pa (default: the file's)")
+    sw.add_argument("--speed", help="rotation speeds, rad/s (default: the file's)")
+    sw.add_argument("--n", default="0:8", help="harmonics: 0:30, 1,2,5 or 3 (default 0:8)")
+    sw.add_argument("--k", type=int, default=10, help="modes per harmonic (default 10)")
+    sw.add_argument(
+        "--set",
+        action="append",
+        metavar="PATH=V1,V2",
+        help="a design parameter and its values, by path into the tire file "
+        "(e.g. materials.polyester.E1=0.8e9,1.2e9); repeat for a product grid",
+    )
+    sw.add_argument("--wheel", choices=("fixed", "movable", "movable_rotating"), default="fixed")
+    sw.add_argument("--section", choices=("full", "half"), default="full")
+    sw.add_argument("--equilibrium", choices=("linear", "nonlinear"), default="nonlinear")
+    sw.add_argument("--threads", type=int, default=None, help="Rust threads (default: all)")
+    sw.add_argument(
+        "--dask",
+        metavar="local|ADDRESS",
+        default=None,
+        help="run on Dask: 'local' (a LocalCluster) or a scheduler address",
+    )
+    sw.add_argument(
+        "--out", metavar="FILE", help="write .csv, .parquet or .nc (default: CSV to stdout)"
+    )
+    sw.add_argument("--quiet", action="store_true", help="no progress messages")
+    sw.set_defaults(func=_cmd_sweep)
     return parser
 
 

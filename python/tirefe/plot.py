@@ -292,3 +292,94 @@ def shell_mode_3d(
     ax.set_title(f"n = {n}, {float(res.frequencies_hz[row, mode]):.1f} Hz", fontsize="medium")
     ax.set_axis_off()
     return ax
+
+
+# ------------------------------------------------------------------------- tire-wheel unit
+def tire_frequencies(table: dict[str, Any], *, ax: Any = None, paper: bool = True) -> Any:
+    """The paper's Figure 10: the Table 2 families against n, fixed wheel (filled) and movable
+    wheel (hollow), from :func:`tirefe.paper_example.table2`; crosses: the paper's Table 2."""
+    from .paper_example import families
+
+    plt = _pyplot()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6.4, 4.8))
+    ff, fm = families(table["fixed"]), families(table["movable"])
+    for name, colour in (("transverse", "tab:blue"), ("tangential", "tab:red")):
+        label = "mw = 3 (transverse)" if name == "transverse" else "mv = 1 (tangential)"
+        ax.plot(ff.n, getattr(ff, name), "o-", color=colour, label=f"{label}, fixed wheel")
+        ax.plot(
+            fm.n,
+            getattr(fm, name),
+            "o",
+            mfc="none",
+            ms=10,
+            color=colour,
+            label=f"{label}, movable wheel",
+        )
+    n1 = [f for f in table["movable_n1_hz"][:2]]
+    ax.plot([1] * len(n1), n1, "o", mfc="none", ms=10, color="tab:blue")
+    if paper:
+        t2 = paper_tables()["table2"]
+        ax.plot(t2["n"], t2["transverse_mw3_fixed"], "kx", label="paper, Table 2")
+        ax.plot(t2["n"], t2["tangential_mv1_fixed"], "kx")
+        ax.plot([1, 1], t2["movable_n1_transverse_mw3"], "k+", ms=9, label="paper, movable n = 1")
+    ax.set_xlabel("circumferential wave number n")
+    ax.set_ylabel("natural frequency (Hz)")
+    ax.set_title(f"{table['tire']} at {table['pressure_pa'] / 1e3:.1f} kPa: shell model")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def tire_figures(
+    table: dict[str, Any],
+    ring: RingParameters,
+    outdir: str | Path,
+    *,
+    pressure_sweep: dict[str, Any] | None = None,
+) -> list[Path]:
+    """Write Figure 10 (shell model), the ring (Figure 6) and shell (Figure 10) side by side, and
+    frequency against inflation pressure when ``pressure_sweep`` is given (keys ``pressure_pa``,
+    ``transverse``, ``tangential``: arrays (pressures, n) and ``n``). PNG files; returns paths."""
+    plt = _pyplot()
+    out = Path(outdir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    tire_frequencies(table, ax=ax)
+    paths.append(out / "figure10_shell_frequencies.png")
+    fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), sharey=True)
+    fixed = ring.spectrum(wheel="fixed")
+    movable = ring.spectrum(wheel="movable") if ring.M else None
+    ring_frequencies(fixed, movable, ax=axes[0], ymax=500.0)
+    axes[0].set_xlim(-0.5, 8.5)
+    axes[0].set_title("ring model (Figure 6)")
+    tire_frequencies(table, ax=axes[1])
+    axes[1].set_title("shell finite element model (Figure 10)")
+    paths.append(out / "figure6_10_ring_and_shell.png")
+    fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+    if pressure_sweep is not None:
+        fig, ax = plt.subplots(figsize=(6.4, 4.8))
+        p = np.asarray(pressure_sweep["pressure_pa"]) / 1e3
+        for j, n in enumerate(pressure_sweep["n"]):
+            ax.plot(
+                p, np.asarray(pressure_sweep["transverse"])[:, j], "-", label=f"mw = 3, n = {n}"
+            )
+        for j, n in enumerate(pressure_sweep["n"]):
+            ax.plot(
+                p, np.asarray(pressure_sweep["tangential"])[:, j], "--", label=f"mv = 1, n = {n}"
+            )
+        ax.set_xlabel("inflation pressure (kPa)")
+        ax.set_ylabel("natural frequency (Hz)")
+        ax.set_title(f"{table['tire']}: frequency against pressure (fixed wheel)")
+        ax.legend(fontsize=7, ncol=2)
+        ax.grid(alpha=0.3)
+        paths.append(out / "frequency_vs_pressure.png")
+        fig.savefig(paths[-1], dpi=120, bbox_inches="tight")
+        plt.close(fig)
+    return paths

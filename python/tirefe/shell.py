@@ -1,7 +1,7 @@
 """The shell-of-revolution finite element model (Kung, Soedel & Yang 1986, section 3), linear.
 
-A meridian of straight lines and circular arcs (:class:`Line`, :class:`Arc`, joined smoothly or
-with a kink),
+A meridian of straight lines, circular arcs and cubic splines through (r, z) points
+(:class:`Line`, :class:`Arc`, :class:`Spline`, joined smoothly or with a kink),
 one :class:`Wall` per segment (the zones: [A], [B], [D] and mass moments, from plies or given),
 elements per segment, boundary conditions by dof name, and linear constraints between dof. The
 element is the paper's: 12 dof (w, u, v, beta, du/ds, dv/ds at each end circle), cubic Hermite
@@ -130,7 +130,73 @@ class Arc:
         return math.dist(self.start, self.centre) * sweep
 
 
-Segment = Line | Arc
+@dataclass(frozen=True)
+class Spline:
+    """A meridian segment through ``points`` (a sequence of (r, z), m; at least two, no two
+    consecutive ones equal): the parametric cubic spline r(t), z(t) with t the cumulative chord
+    length, evaluated in Rust at exact arc length (found by quadrature and Newton's method to
+    round-off).
+
+    ``start_angle`` / ``end_angle``: the tangent angle psi (rad, to the radial direction: pi/2
+    runs in +z) at that end, clamping the spline there, e.g. to join a neighbouring
+    :class:`Line` or :class:`Arc` without a kink; ``None`` (default) leaves the end free
+    (not-a-knot: the cubic continues through the second point). Through points on a smooth
+    curve at spacing h the spline is within O(h^4) of it in position and O(h^2) in curvature.
+
+    >>> round(Spline([(1.0, 0.0), (1.0, 0.5), (1.0, 1.0)]).length(), 12)
+    1.0
+    """
+
+    points: Sequence[Point]
+    start_angle: float | None = None
+    end_angle: float | None = None
+    _length: float = field(default=0.0, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        try:
+            raw = list(self.points)
+        except TypeError:
+            raise ValueError(
+                f"Spline.points = {self.points!r} must be a sequence of (r, z)"
+            ) from None
+        if len(raw) < 2:
+            raise ValueError(f"Spline: needs at least 2 points ({len(raw)} given)")
+        pts = tuple(_point(f"Spline.points[{i}]", p) for i, p in enumerate(raw))
+        for i in range(1, len(pts)):
+            if pts[i] == pts[i - 1]:
+                raise ValueError(f"Spline: points {i - 1} and {i} coincide ({pts[i]})")
+        object.__setattr__(self, "points", pts)
+        for name in ("start_angle", "end_angle"):
+            a = getattr(self, name)
+            if a is not None:
+                object.__setattr__(self, name, check.finite(f"Spline.{name}", a))
+        # The Rust meridian validates the spline alone and gives its exact arc length.
+        try:
+            nodes = _core.shell_mesh([self._spec()], [(1, 1.0)])
+        except ValueError as exc:
+            raise ValueError(f"Spline: {exc}") from None
+        object.__setattr__(self, "_length", float(nodes["s"][-1]))
+
+    def _spec(self) -> tuple[str, list[float]]:
+        angles = [math.nan if a is None else a for a in (self.start_angle, self.end_angle)]
+        return ("spline", [*angles, *(c for p in self.points for c in p)])
+
+    @property
+    def start(self) -> Point:
+        """First point."""
+        return self.points[0]
+
+    @property
+    def end(self) -> Point:
+        """Last point."""
+        return self.points[-1]
+
+    def length(self) -> float:
+        """Arc length, m (the Rust meridian's)."""
+        return self._length
+
+
+Segment = Line | Arc | Spline
 
 
 @dataclass(frozen=True)
@@ -194,14 +260,27 @@ class Wall:
         return cls(np.asarray(A, float), np.asarray(B, float), np.asarray(D, float), I0, I1, I2)
 
     @classmethod
-    def from_plies(cls, plies: Sequence[Ply]) -> Wall:
-        """Classical lamination theory; plies from the inner surface (opposite the normal)."""
+    def from_plies(cls, plies: Sequence[Ply], *, drop_coupling: bool = False) -> Wall:
+        """Classical lamination theory; plies from the inner surface (opposite the normal).
+
+        An angle-ply laminate (a +-theta pair off the symmetry plane) has B16, B26, D16, D26
+        terms that couple the cos and sin families: rejected, unless ``drop_coupling`` sets
+        them to zero (the balanced-orthotropic approximation; :meth:`coupling_dropped` of the
+        result says how large they were)."""
         if not plies:
             raise ValueError("plies is empty: a wall needs at least one ply")
-        a, b, d, mass = _core.laminate(
-            [(p.E1, p.E2, p.G12, p.nu12, p.thickness, p.angle, p.density) for p in plies]
+        (a, b, d, mass), dropped = _core.laminate(
+            [(p.E1, p.E2, p.G12, p.nu12, p.thickness, p.angle, p.density) for p in plies],
+            drop_coupling=drop_coupling,
         )
-        return cls(np.array(a), np.array(b), np.array(d), *mass)
+        wall = cls(np.array(a), np.array(b), np.array(d), *mass)
+        object.__setattr__(wall, "_dropped", float(dropped))
+        return wall
+
+    def coupling_dropped(self) -> float:
+        """For a wall from :meth:`from_plies` with ``drop_coupling``: the largest dropped 16/26
+        term relative to its matrix's largest diagonal entry (0 otherwise)."""
+        return float(getattr(self, "_dropped", 0.0))
 
     @classmethod
     def isotropic(cls, E: float, nu: float, h: float, rho: float) -> Wall:
@@ -242,6 +321,7 @@ class ShellModes:
     shapes : shape (rows, k, nodes, 6) (dof w, u, v, beta, du, dv at each node), M-orthonormal;
         ``None`` when not kept.
     node_s, node_r, node_z, node_psi : the nodes along the meridian.
+    element_zone, element_nodes : the segment (zone) and the two nodes of each element.
     pressure, omega : the load case (Pa along the normal, rad/s about the axis).
     static_displacement : for a prestressed solve, the n = 0 static displacement, shape
         (nodes, 6); ``None`` without load.
@@ -266,6 +346,7 @@ class ShellModes:
     node_z: np.ndarray
     node_psi: np.ndarray
     element_zone: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    element_nodes: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), int))
     pressure: float = 0.0
     omega: float = 0.0
     static_displacement: np.ndarray | None = None
@@ -336,8 +417,9 @@ class ShellModel:
 
     Parameters
     ----------
-    segments : the meridian, :class:`Line` and :class:`Arc` pieces, each starting where the
-        previous one ends, points (r, z) in m. A slope jump between pieces is a kink: the mesh
+    segments : the meridian, :class:`Line`, :class:`Arc` and :class:`Spline` pieces, each
+        starting where the previous one ends, points (r, z) in m. A slope jump between pieces
+        is a kink: the mesh
         gives the joint two nodes, tied so that the displacement vector, v and the meridional
         rotation are continuous (u and w turn with the tangent). A meridian may start or end on
         the axis (r = 0): the regularity conditions per harmonic are then applied there.
@@ -377,10 +459,12 @@ class ShellModel:
     def __post_init__(self) -> None:
         segs = tuple(self.segments)
         if not segs:
-            raise ValueError("segments is empty: the meridian needs at least one Line or Arc")
+            raise ValueError(
+                "segments is empty: the meridian needs at least one Line, Arc or Spline"
+            )
         for i, s in enumerate(segs):
-            if not isinstance(s, (Line, Arc)):
-                raise ValueError(f"segments[{i}] = {s!r} is not a Line or an Arc")
+            if not isinstance(s, (Line, Arc, Spline)):
+                raise ValueError(f"segments[{i}] = {s!r} is not a Line, an Arc or a Spline")
         object.__setattr__(self, "segments", segs)
         walls = (self.walls,) * len(segs) if isinstance(self.walls, Wall) else tuple(self.walls)
         if len(walls) != len(segs):
@@ -401,7 +485,13 @@ class ShellModel:
                 )
             object.__setattr__(self, "loaded_zones", tuple(bool(f) for f in flags))
         object.__setattr__(self, "_mesh", self._mesh_spec())
-        nodes = _core.shell_mesh([s._spec() for s in segs], self._mesh)  # type: ignore[attr-defined]
+        specs = [w._spec() for w in walls]
+        wall_ids = [specs.index(w) for w in specs]
+        nodes = _core.shell_mesh(
+            [s._spec() for s in segs],
+            self._mesh,  # type: ignore[attr-defined]
+            wall_ids,
+        )
         object.__setattr__(self, "_nodes", nodes)
         self._check_bcs("bcs", self.bcs)
         for n, bcs in dict(self.bcs_by_harmonic).items():
@@ -451,8 +541,9 @@ class ShellModel:
     @property
     def nodes(self) -> dict[str, np.ndarray]:
         """The mesh: node ``s``, ``r``, ``z`` (m), ``psi`` (rad), ``element_zone`` (the segment
-        of each element) and ``kinks`` (``(node before, node after, angle)`` per kinked
-        joint)."""
+        of each element), ``element_nodes`` (its two nodes) and ``kinks`` (``(node before,
+        node after, angle)`` per split joint: a kink, or a smooth joint where the curvature or
+        the wall changes, angle 0)."""
         d = self._nodes  # type: ignore[attr-defined]
         return {k: (list(v) if k == "kinks" else np.array(v)) for k, v in d.items()}
 
@@ -594,6 +685,7 @@ class ShellModel:
             node_z=nodes["z"],
             node_psi=nodes["psi"],
             element_zone=np.array(nodes["element_zone"]),
+            element_nodes=np.array(nodes["element_nodes"]).reshape(-1, 2),
             pressure=float(pressure),
             omega=float(omega),
             static_displacement=(

@@ -1,0 +1,218 @@
+"""The paper's section 4 end to end: Table 2, the wheel's effect, convergence, the ring link.
+
+Kung, Soedel & Yang (1986) list, for the P185/80R13 unit at 206.7 kPa, two families per n = 1..8
+(Table 2): the transverse modes with mw = 3 and the tangential modes with mv = 1, for a fixed and
+a movable wheel. Here the families are picked from the symmetric modes (half section, symmetric
+crown) of the tire-wheel model:
+
+- transverse: the lowest mode whose w has three half-waves across the section (mw = 3); at
+  n = 1 it is the pseudo-rigid translation of the belt, whose radial and tangential parts are
+  equal, so no dominance rule is applied;
+- tangential: the lowest other mode dominated by v (the circumferential displacement). The
+  paper calls it mv = 1; tirefe's count of half-waves of v is 3 or 5 for it because the crown's
+  small v runs opposite to the sidewalls' (the paper's count is not defined precisely enough to
+  say which small lobes it ignored), so the family is picked by dominance, not by the count.
+
+All frequencies in Hz, SI units elsewhere.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .reference import paper_tables
+from .ring_fit import FrequencyMeasurement, RingFit, fit_ring
+from .tire import Tire, TireModes
+
+#: Harmonics of Table 2.
+TABLE2_N = tuple(range(1, 9))
+
+
+@dataclass(frozen=True)
+class Families:
+    """The two Table 2 families of one solve: frequencies (Hz) per n, NaN where not found."""
+
+    n: tuple[int, ...]
+    transverse: np.ndarray
+    tangential: np.ndarray
+
+
+def families(modes: TireModes, n: Iterable[int] = TABLE2_N) -> Families:
+    """Pick the transverse (mw = 3) and tangential (v-dominant) families (module docs)."""
+    ns = tuple(n)
+    tr, tg = [], []
+    for nn in ns:
+        i = modes.shell.row(nn)
+        f, mw, dom = modes.frequencies_hz[i], modes.mw[i], modes.dominant[i]
+        live = [j for j in range(len(f)) if f[j] > 1e-6 * f.max()]  # skip 0 Hz rigid modes
+        jt = next((j for j in live if mw[j] == 3), None)
+        jg = next((j for j in live if dom[j] == "v" and j != jt), None)
+        tr.append(np.nan if jt is None else f[jt])
+        tg.append(np.nan if jg is None else f[jg])
+    return Families(ns, np.array(tr), np.array(tg))
+
+
+def table2(
+    tire: Tire,
+    *,
+    elements_scale: int = 1,
+    k: int = 12,
+    equilibrium: str = "nonlinear",
+) -> dict[str, Any]:
+    """Table 2 of the model beside the paper's, and the wheel's effect on every mode.
+
+    Returns plain data: ``rows`` (n, family, model and paper values for the fixed wheel,
+    deviation), ``movable_n1`` (the n = 1 symmetric spectrum with the movable wheel, its 0 Hz
+    rigid translation first), ``wheel_effect`` (the largest relative change of any computed
+    mode between fixed and movable wheel at n != 1 and at n = 1), and the two solves.
+    """
+    kwargs = dict(
+        n=range(0, 9), k=k, section="half", equilibrium=equilibrium, elements_scale=elements_scale
+    )
+    fixed = tire.modes(wheel="fixed", **kwargs)
+    movable = tire.modes(wheel="movable", **kwargs)
+    ff = families(fixed)
+    t2 = paper_tables()["table2"]
+    rows = []
+    for fam, model, paper in (
+        ("transverse", ff.transverse, t2["transverse_mw3_fixed"]),
+        ("tangential", ff.tangential, t2["tangential_mv1_fixed"]),
+    ):
+        for n, m, p in zip(ff.n, model, paper):
+            rows.append(
+                {
+                    "n": n,
+                    "family": fam,
+                    "model_hz": float(m),
+                    "paper_hz": float(p),
+                    "deviation": float(m / p - 1.0),
+                }
+            )
+    effect = {}
+    for label, ns in (("n != 1", [n for n in range(9) if n != 1]), ("n = 1", [1])):
+        worst = 0.0
+        for n in ns:
+            for fam in ("cos", "sin") if n == 0 else ("cos",):
+                a = fixed.frequencies_hz[fixed.shell.row(n, fam)]
+                b = movable.frequencies_hz[movable.shell.row(n, fam)]
+                worst = max(worst, float(np.max(np.abs(a - b) / np.maximum(a, 1e-30))))
+        effect[label] = worst
+    i1 = movable.shell.row(1)
+    return {
+        "tire": tire.name,
+        "pressure_pa": tire.pressure,
+        "rows": rows,
+        "max_abs_deviation": float(max(abs(r["deviation"]) for r in rows)),
+        "movable_n1_hz": [float(f) for f in movable.frequencies_hz[i1]],
+        "fixed_n1_hz": [float(f) for f in fixed.frequencies_hz[fixed.shell.row(1)]],
+        "movable_raised_n1_hz": float(_first_elastic(movable.frequencies_hz[i1])),
+        "paper_movable_n1_hz": [float(f) for f in t2["movable_n1_transverse_mw3"]],
+        "wheel_effect": effect,
+        "fixed": fixed,
+        "movable": movable,
+    }
+
+
+def _first_elastic(f: np.ndarray) -> float:
+    """The lowest frequency above the rigid-mode level (1e-3 of the largest listed)."""
+    return float(next(x for x in f if x > 1e-3 * f.max()))
+
+
+def pressure_sweep(
+    tire: Tire,
+    pressures: Sequence[float],
+    n: Sequence[int] = (1, 2, 3, 4),
+    *,
+    equilibrium: str = "nonlinear",
+) -> dict[str, Any]:
+    """The Table 2 families against inflation pressure (Pa), fixed wheel: arrays (pressures,
+    n) in Hz."""
+    tr, tg = [], []
+    for p in pressures:
+        f = families(tire.modes(n=n, k=12, section="half", pressure=p, equilibrium=equilibrium), n)
+        tr.append(f.transverse)
+        tg.append(f.tangential)
+    return {
+        "pressure_pa": np.array(pressures, float),
+        "n": list(n),
+        "transverse": np.array(tr),
+        "tangential": np.array(tg),
+    }
+
+
+def convergence(
+    tire: Tire, scales: Sequence[int] = (1, 2, 4, 8), *, equilibrium: str = "nonlinear"
+) -> dict[str, Any]:
+    """Mesh convergence of the Table 2 families: every zone's element count times each scale
+    (scale 1 is the paper-like mesh: 10 tire elements and one wheel element per half section).
+    Returns the families per scale and their relative change against the finest mesh."""
+    out = []
+    for s in scales:
+        m = tire.modes(n=TABLE2_N, k=12, section="half", equilibrium=equilibrium, elements_scale=s)
+        f = families(m)
+        out.append(
+            {
+                "scale": s,
+                "elements_half_section": _elements(tire, s),
+                "transverse": f.transverse,
+                "tangential": f.tangential,
+            }
+        )
+    ref = out[-1]
+    for row in out:
+        row["max_change_vs_finest"] = float(
+            max(
+                np.nanmax(np.abs(row["transverse"] / ref["transverse"] - 1)),
+                np.nanmax(np.abs(row["tangential"] / ref["tangential"] - 1)),
+            )
+        )
+    return {"rows": out}
+
+
+def _elements(tire: Tire, scale: int) -> int:
+    return scale * (sum(z.elements for z in tire.zones) + tire.wheel.elements)
+
+
+def equivalent_ring(
+    tire: Tire, *, n: Iterable[int] = range(0, 9), equilibrium: str = "nonlinear"
+) -> dict[str, Any]:
+    """Ring parameters (k_w, k_v, D, K, N, rho h) equivalent to the shell model, fitted to its
+    symmetric-mode frequencies: the transverse family as the ring's radial branch and the
+    tangential family as its tangential branch (n = 1..8), plus at n = 0 the breathing mode
+    (radial) and the torsional mode of the belt (tangential). The ring radius is the crown
+    radius and its width the belt zone's width (twice the zone's axial extent); its mass per
+    area is the paper's rule (section 4.1): the belt's mass plus a third of the sidewalls',
+    over the belt's area 2 pi R b. Returns the
+    :class:`tirefe.ring_fit.RingFit` and the shell frequencies it was fitted to."""
+    ns = tuple(n)
+    m = tire.modes(n=ns, k=12, section="half", equilibrium=equilibrium)
+    fam = families(m, [nn for nn in ns if nn >= 1])
+    meas: list[FrequencyMeasurement] = []
+    for nn, fr, ft in zip(fam.n, fam.transverse, fam.tangential):
+        if np.isfinite(fr):
+            meas.append(FrequencyMeasurement(n=nn, branch="radial", frequency_hz=float(fr)))
+        if np.isfinite(ft):
+            meas.append(FrequencyMeasurement(n=nn, branch="tangential", frequency_hz=float(ft)))
+    if 0 in ns:
+        i_cos, i_sin = m.shell.row(0, "cos"), m.shell.row(0, "sin")
+        breathing = next(
+            (f for f, mw in zip(m.frequencies_hz[i_cos], m.mw[i_cos]) if mw == 3), None
+        )
+        if breathing is not None:
+            meas.append(FrequencyMeasurement(n=0, branch="radial", frequency_hz=float(breathing)))
+        meas.append(
+            FrequencyMeasurement(
+                n=0, branch="tangential", frequency_hz=float(m.frequencies_hz[i_sin][0])
+            )
+        )
+    belt = tire.zones[0]
+    width = 2 * abs(tire.pieces[0].point_at(min(belt.s_end, tire.pieces[0].length))[1])
+    masses = tire.mass()
+    sidewalls = sum(v for k, v in masses.items() if k not in (belt.name, "wheel"))
+    rho_h = (masses[belt.name] + sidewalls / 3) / (2 * np.pi * tire.crown_radius * width)
+    fit: RingFit = fit_ring(meas, R=tire.crown_radius, b=width, rho_h=rho_h)
+    return {"fit": fit, "measurements": meas, "R": tire.crown_radius, "b": width}
