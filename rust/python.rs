@@ -218,6 +218,8 @@ struct ShellSpec {
     loaded_zones: Option<Vec<bool>>,
     /// (n, bcs, constraints) replacing `bcs` and `constraints` for harmonic n.
     overrides: Vec<OverrideSpec>,
+    /// (ignored n, bcs, constraints) of the n = 0 static equilibrium, if they differ.
+    equilibrium: Option<OverrideSpec>,
 }
 
 type BcSpec = (usize, Vec<String>);
@@ -285,7 +287,17 @@ impl ShellSpec {
                 rotary_inertia: self.rotary_inertia,
             },
         )?;
-        let model = model.with_harmonic_overrides(overrides)?;
+        let equilibrium = match &self.equilibrium {
+            Some((n, b, c)) => Some(HarmonicOverride {
+                n: *n,
+                bcs: boundary_conditions(b)?,
+                constraints: linear_constraints(c)?,
+            }),
+            None => None,
+        };
+        let model = model
+            .with_harmonic_overrides(overrides)?
+            .with_equilibrium_conditions(equilibrium)?;
         match self.loaded_zones {
             Some(flags) => model.with_loaded_zones(flags),
             None => Ok(model),
@@ -384,7 +396,8 @@ struct HarmonicModes {
 #[pyo3(signature = (segments, walls, mesh, bcs, constraints, harmonics, families, k,
                     gauss_points=8, rotary_inertia=false, keep_shapes=true, solver="auto",
                     pressure=0.0, omega=0.0, equilibrium="linear", increments=10,
-                    loaded_zones=None, harmonic_overrides=Vec::new()))]
+                    loaded_zones=None, harmonic_overrides=Vec::new(),
+                    equilibrium_conditions=None))]
 #[allow(clippy::too_many_arguments)]
 fn shell_modes<'py>(
     py: Python<'py>,
@@ -406,6 +419,7 @@ fn shell_modes<'py>(
     increments: usize,
     loaded_zones: Option<Vec<bool>>,
     harmonic_overrides: Vec<OverrideSpec>,
+    equilibrium_conditions: Option<OverrideSpec>,
 ) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
     let nonlinear = match equilibrium {
         "linear" => false,
@@ -455,6 +469,7 @@ fn shell_modes<'py>(
         rotary_inertia,
         loaded_zones,
         overrides: harmonic_overrides,
+        equilibrium: equilibrium_conditions,
     };
     let (model, prestress, history, results) = detached(py, "shell_modes", move || {
         let model = spec.build()?;
@@ -594,6 +609,7 @@ fn shell_matrices<'py>(
         rotary_inertia,
         loaded_zones: None,
         overrides: harmonic_overrides,
+        equilibrium: None,
     };
     let (k, m, free) = detached(py, "shell_matrices", move || {
         let model = spec.build()?;
@@ -604,7 +620,7 @@ fn shell_matrices<'py>(
 }
 
 /// One model of [`shell_sweep`]: the arguments of `shell_modes` before `harmonics`, then
-/// gauss_points, rotary_inertia, loaded_zones, harmonic_overrides.
+/// gauss_points, rotary_inertia, loaded_zones, harmonic_overrides, equilibrium_conditions.
 type SweepModelSpec = (
     Vec<(String, Vec<f64>)>,
     Vec<WallParts>,
@@ -615,6 +631,7 @@ type SweepModelSpec = (
     bool,
     Option<Vec<bool>>,
     Vec<OverrideSpec>,
+    Option<OverrideSpec>,
 );
 
 fn parse_method(solver: &str) -> PyResult<Method> {
@@ -633,7 +650,8 @@ fn parse_method(solver: &str) -> PyResult<Method> {
 ///
 /// The lowest `k` modes of every (model, load case, row) at once ([`crate::shell::sweep`]).
 /// `models`: a list of model specs, each the tuple (segments, walls, mesh, bcs, constraints,
-/// gauss_points, rotary_inertia, loaded_zones, harmonic_overrides) (the `shell_modes`
+/// gauss_points, rotary_inertia, loaded_zones, harmonic_overrides, equilibrium_conditions)
+/// (the `shell_modes`
 /// arguments of the same names); `cases`: a list of (pressure Pa, omega rad/s); `tasks`: a list
 /// of (n, "cos" | "sin") rows. For every (model, case) the n = 0 equilibrium (linear or
 /// nonlinear, none when pressure = omega = 0) is solved once, then every row; both stages run
@@ -707,6 +725,7 @@ fn shell_sweep<'py>(
                 rotary_inertia,
                 loaded_zones,
                 overrides,
+                equilibrium,
             )| {
                 ShellSpec {
                     segments,
@@ -718,6 +737,7 @@ fn shell_sweep<'py>(
                     rotary_inertia,
                     loaded_zones,
                     overrides,
+                    equilibrium,
                 }
             },
         )

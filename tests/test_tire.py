@@ -82,17 +82,12 @@ def test_freeing_the_wheel_changes_only_n1(table2):
 @pytest.mark.parametrize("pressure", [0.0, None])
 def test_half_and_full_sections_agree(tire, pressure):
     full = tire.modes(n=[0, 1, 2, 5], k=16, section="full", pressure=pressure)
-    for sym in ("symmetric", "antisymmetric") if pressure == 0.0 else ("symmetric",):
+    for sym in ("symmetric", "antisymmetric"):
         half = tire.modes(n=[0, 1, 2, 5], k=5, section="half", symmetry=sym, pressure=pressure)
         for i in range(len(half.harmonics)):
             j = full.shell.row(int(half.harmonics[i]), str(half.families[i]))
             for f in half.frequencies_hz[i]:
                 assert np.min(np.abs(full.frequencies_hz[j] / f - 1)) < 1e-8, (sym, i, f)
-
-
-def test_antisymmetric_half_section_under_pressure_is_refused(tire):
-    with pytest.raises(ValueError, match="antisymmetric"):
-        tire.modes(n=[1], section="half", symmetry="antisymmetric")
 
 
 def test_half_and_full_sections_agree_with_a_movable_wheel(tire):

@@ -62,6 +62,7 @@ def shell_modes(
     increments: int = 10,
     loaded_zones: list[bool] | None = None,
     harmonic_overrides: list[tuple[int, list[tuple[int, list[str]]], list[object]]] = ...,
+    equilibrium_conditions: tuple[int, list[tuple[int, list[str]]], list[object]] | None = None,
 ) -> tuple[Nodes, list[dict[str, object]]]:
     """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""
 

@@ -442,6 +442,9 @@ class ShellModel:
         replace ``bcs`` and ``constraints`` for harmonic ``n`` (both families; the n = 0
         static equilibrium uses the n = 0 ones): a rigid wheel free to translate in its plane
         is held for every n but n = 1.
+    equilibrium_bcs, equilibrium_constraints : the boundary conditions and constraints of the
+        n = 0 static equilibrium when they differ from the vibration's (``None``: those of
+        n = 0): a half section vibrating antisymmetrically about its symmetric inflated state.
     """
 
     segments: Sequence[Segment]
@@ -455,6 +458,8 @@ class ShellModel:
     loaded_zones: Sequence[bool] | None = None
     bcs_by_harmonic: Mapping[int, Mapping[Any, str | Sequence[str]]] = field(default_factory=dict)
     constraints_by_harmonic: Mapping[int, Sequence[Constraint]] = field(default_factory=dict)
+    equilibrium_bcs: Mapping[Any, str | Sequence[str]] | None = None
+    equilibrium_constraints: Sequence[Constraint] | None = None
 
     def __post_init__(self) -> None:
         segs = tuple(self.segments)
@@ -499,6 +504,8 @@ class ShellModel:
             self._check_bcs(f"bcs_by_harmonic[{n}]", bcs)
         for n in dict(self.constraints_by_harmonic):
             check.harmonic("constraints_by_harmonic key", n)
+        if self.equilibrium_bcs is not None:
+            self._check_bcs("equilibrium_bcs", self.equilibrium_bcs)
         if (
             isinstance(self.gauss_points, bool)
             or not isinstance(self.gauss_points, int)
@@ -557,6 +564,19 @@ class ShellModel:
     @staticmethod
     def _constraint_spec(constraints: Sequence[Constraint]) -> list[Any]:
         return [(c.slave[0], c.slave[1], [tuple(m) for m in c.masters]) for c in constraints]
+
+    def _equilibrium_spec(self) -> Any:
+        if self.equilibrium_bcs is None and self.equilibrium_constraints is None:
+            return None
+        n0_bcs = dict(self.bcs_by_harmonic).get(0, self.bcs)
+        n0_cons = dict(self.constraints_by_harmonic).get(0, self.constraints)
+        return (
+            0,
+            self._bc_spec(n0_bcs if self.equilibrium_bcs is None else self.equilibrium_bcs),
+            self._constraint_spec(
+                n0_cons if self.equilibrium_constraints is None else self.equilibrium_constraints
+            ),
+        )
 
     def _override_spec(self) -> list[Any]:
         by_n_bcs, by_n_cons = dict(self.bcs_by_harmonic), dict(self.constraints_by_harmonic)
@@ -663,6 +683,7 @@ class ShellModel:
             increments=increments,
             loaded_zones=None if self.loaded_zones is None else list(self.loaded_zones),
             harmonic_overrides=self._override_spec(),
+            equilibrium_conditions=self._equilibrium_spec(),
         )
         nn = len(nodes["s"])
         per_gauss = {

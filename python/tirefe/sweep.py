@@ -157,6 +157,7 @@ def _model_spec(model: ShellModel) -> tuple[Any, ...]:
         model.rotary_inertia,
         loaded,
         model._override_spec(),
+        model._equilibrium_spec(),
     )
 
 

@@ -20,8 +20,9 @@ shell element carries tire and wheel. The wheel is
 
 Sections: ``"full"`` (both halves and both wheel plates) or ``"half"`` (crown to hub) with the
 symmetric (u = beta = dv/ds = 0) or antisymmetric (w = v = du/ds = 0) condition at the crown;
-they give identical frequencies for the corresponding modes. The antisymmetric half section
-is for the unloaded tire only (the inflated state itself is symmetric; use the full section).
+they give identical frequencies for the corresponding modes. Both vibrate about the symmetric
+inflated state (the antisymmetric half section solves its equilibrium with the symmetric
+crown condition).
 
 Example::
 
@@ -701,6 +702,11 @@ class Tire:
                 b0["start"] = ["w", "u", "beta"]
                 cons_by_n[0] = [Constraint((last, "v"), ((0, "v", 1.0),))]
             bcs_by_n[0] = b0
+        # The inflated state is symmetric: an antisymmetric half section vibrates about the
+        # equilibrium of the symmetric one.
+        equilibrium_bcs = None
+        if section == "half" and symmetry == "antisymmetric":
+            equilibrium_bcs = {**bcs, "start": crown_bc["symmetric"]}
         return ShellModel(
             segments,
             walls,
@@ -709,6 +715,7 @@ class Tire:
             loaded_zones=loaded,
             bcs_by_harmonic=bcs_by_n,
             constraints_by_harmonic=cons_by_n,
+            equilibrium_bcs=equilibrium_bcs,
         )
 
     def modes(
@@ -736,13 +743,6 @@ class Tire:
         )
         p = self.pressure if pressure is None else check.nonnegative("pressure", pressure)
         om = self.speed if speed is None else check.finite("speed", speed)
-        if section == "half" and symmetry == "antisymmetric" and (p != 0.0 or om != 0.0):
-            raise ValueError(
-                "section='half' with symmetry='antisymmetric' under pressure or rotation: the "
-                "inflated state is symmetric and needs the symmetric crown condition, which "
-                "this version cannot combine with antisymmetric vibration; use section='full' "
-                "(it holds both families) or pressure=0 and speed=0"
-            )
         res = model.modes(
             n=n,
             k=k,

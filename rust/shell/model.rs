@@ -44,6 +44,10 @@ pub struct ShellModel {
     /// harmonic (both families): a rigid wheel free to translate in its plane is held for every
     /// n except n = 1, where a rigid translation exists.
     pub harmonic_overrides: Vec<HarmonicOverride>,
+    /// Boundary conditions and constraints of the n = 0 static equilibrium when they differ
+    /// from the vibration's (its `n` is ignored): a half section vibrating antisymmetrically
+    /// about the symmetric inflated state.
+    pub equilibrium_conditions: Option<HarmonicOverride>,
 }
 
 /// Boundary conditions and constraints of one harmonic ([`ShellModel::harmonic_overrides`]).
@@ -185,6 +189,7 @@ impl ShellModel {
             options: ElementOptions::default(),
             loaded_zones,
             harmonic_overrides: Vec::new(),
+            equilibrium_conditions: None,
         })
     }
 
@@ -203,6 +208,19 @@ impl ShellModel {
             }
         }
         self.harmonic_overrides = overrides;
+        Ok(self)
+    }
+
+    /// Give the n = 0 static equilibrium its own boundary conditions and constraints
+    /// (validated).
+    pub fn with_equilibrium_conditions(
+        mut self,
+        conditions: Option<HarmonicOverride>,
+    ) -> Result<Self, CoreError> {
+        if let Some(o) = &conditions {
+            check_nodes(self.mesh.n_nodes(), &o.bcs, &o.constraints)?;
+        }
+        self.equilibrium_conditions = conditions;
         Ok(self)
     }
 
@@ -319,6 +337,28 @@ impl ShellModel {
             Some(o) => (&o.bcs, &o.constraints),
             None => (&self.bcs, &self.constraints),
         };
+        self.reduction_with(h, bcs, constraints)
+    }
+
+    /// The elimination of the n = 0 static equilibrium: [`ShellModel::reduction`] of n = 0
+    /// cosine, or with [`ShellModel::equilibrium_conditions`] when given.
+    pub fn equilibrium_reduction(&self) -> Result<Reduction, CoreError> {
+        let h = Harmonic {
+            n: 0,
+            family: Family::Cosine,
+        };
+        match &self.equilibrium_conditions {
+            Some(o) => self.reduction_with(h, &o.bcs, &o.constraints),
+            None => self.reduction(h),
+        }
+    }
+
+    fn reduction_with(
+        &self,
+        h: Harmonic,
+        bcs: &[BoundaryCondition],
+        constraints: &[LinearConstraint],
+    ) -> Result<Reduction, CoreError> {
         let mut fixed = Vec::new();
         for bc in bcs {
             fixed.extend(bc.dofs.iter().map(|d| NODE_DOF * bc.node + d.index()));
@@ -684,7 +724,7 @@ impl ShellModel {
                 *a += b;
             }
         }
-        let red = self.reduction(h)?;
+        let red = self.equilibrium_reduction()?;
         // Is the rigid axial translation admissible (not stopped by the constraints)?
         let t = self.axial_translation();
         let y: Vec<f64> = red.free_dofs().iter().map(|&i| t[i]).collect();

@@ -419,7 +419,7 @@ struct Reduced {
 
 impl ShellModel {
     fn nonlinear_reduced(&self, pressure: f64) -> Result<Reduced, CoreError> {
-        let red = self.reduction(N0_COSINE)?;
+        let red = self.equilibrium_reduction()?;
         let t = self.axial_translation();
         let y: Vec<f64> = red.free_dofs().iter().map(|&i| t[i]).collect();
         let tt = red.expand(&y);
