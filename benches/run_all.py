@@ -26,6 +26,7 @@ import bench_ring
 import bench_scaling
 import bench_shell
 import bench_sweep
+import bench_tire
 
 
 def main() -> None:
@@ -64,6 +65,10 @@ def main() -> None:
         "## Sweep engine: many pressures and harmonics in one parallel call",
         "",
         bench_sweep.table(),
+        "",
+        "## The reference P185/80R13 tire-wheel unit",
+        "",
+        bench_tire.table(),
         "",
     ]
     if "--no-calculix" not in sys.argv:

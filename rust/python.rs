@@ -397,7 +397,7 @@ struct HarmonicModes {
                     gauss_points=8, rotary_inertia=false, keep_shapes=true, solver="auto",
                     pressure=0.0, omega=0.0, equilibrium="linear", increments=10,
                     loaded_zones=None, harmonic_overrides=Vec::new(),
-                    equilibrium_conditions=None))]
+                    equilibrium_conditions=None, cutbacks=8))]
 #[allow(clippy::too_many_arguments)]
 fn shell_modes<'py>(
     py: Python<'py>,
@@ -420,6 +420,7 @@ fn shell_modes<'py>(
     loaded_zones: Option<Vec<bool>>,
     harmonic_overrides: Vec<OverrideSpec>,
     equilibrium_conditions: Option<OverrideSpec>,
+    cutbacks: usize,
 ) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
     let nonlinear = match equilibrium {
         "linear" => false,
@@ -432,6 +433,7 @@ fn shell_modes<'py>(
     };
     let newton = NewtonOptions {
         increments,
+        cutbacks,
         ..Default::default()
     };
     let method = match solver {
@@ -646,7 +648,7 @@ fn parse_method(solver: &str) -> PyResult<Method> {
 }
 
 /// shell_sweep(models, cases, tasks, k, threads=0, keep_shapes=False, solver="auto",
-///             equilibrium="linear", increments=10) -> dict
+///             equilibrium="linear", increments=10, cutbacks=8) -> dict
 ///
 /// The lowest `k` modes of every (model, load case, row) at once ([`crate::shell::sweep`]).
 /// `models`: a list of model specs, each the tuple (segments, walls, mesh, bcs, constraints,
@@ -666,7 +668,7 @@ fn parse_method(solver: &str) -> PyResult<Method> {
 /// index, the case and the row.
 #[pyfunction]
 #[pyo3(signature = (models, cases, tasks, k, threads=0, keep_shapes=false, solver="auto",
-                    equilibrium="linear", increments=10))]
+                    equilibrium="linear", increments=10, cutbacks=8))]
 #[allow(clippy::too_many_arguments)]
 fn shell_sweep<'py>(
     py: Python<'py>,
@@ -679,6 +681,7 @@ fn shell_sweep<'py>(
     solver: &str,
     equilibrium: &str,
     increments: usize,
+    cutbacks: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
     let nonlinear = match equilibrium {
         "linear" => false,
@@ -700,6 +703,7 @@ fn shell_sweep<'py>(
         nonlinear,
         newton: NewtonOptions {
             increments,
+            cutbacks,
             ..Default::default()
         },
     };

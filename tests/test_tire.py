@@ -249,3 +249,18 @@ def test_cli_example_prints_both_tables():
     assert out.returncode == 0, out.stderr
     assert "Table 1" in out.stdout and "Table 2" in out.stdout
     assert "largest deviation" in out.stdout
+
+
+def test_newton_cutbacks_recover_a_failing_load_step(tire):
+    # One load step to 300 kPa diverges; halving the failed step converges to the state the
+    # ten-step solve reaches (both to Newton's 1e-10 tolerance).
+    from tirefe import ConvergenceError
+
+    m = tire.shell_model(section="half")
+    kw = dict(n=[0, 3], k=4, pressure=300e3, equilibrium="nonlinear")
+    with pytest.raises(ConvergenceError, match="residual growing"):
+        m.modes(increments=1, cutbacks=0, **kw)
+    cut = m.modes(increments=1, cutbacks=8, **kw)
+    ref = m.modes(increments=10, cutbacks=0, **kw)
+    np.testing.assert_allclose(cut.frequencies_hz, ref.frequencies_hz, rtol=1e-9)
+    assert cut.history[-1][0] == 1.0 and len(cut.history) < len(ref.history)

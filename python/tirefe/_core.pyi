@@ -63,6 +63,7 @@ def shell_modes(
     loaded_zones: list[bool] | None = None,
     harmonic_overrides: list[tuple[int, list[tuple[int, list[str]]], list[object]]] = ...,
     equilibrium_conditions: tuple[int, list[tuple[int, list[str]]], list[object]] | None = None,
+    cutbacks: int = 8,
 ) -> tuple[Nodes, list[dict[str, object]]]:
     """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""
 
@@ -102,6 +103,7 @@ def shell_sweep(
     solver: str = "auto",
     equilibrium: str = "linear",
     increments: int = 10,
+    cutbacks: int = 8,
 ) -> dict[str, npt.NDArray[np.generic] | None]:
     """The lowest k modes of every (model, (pressure, omega) case, (n, family) row).
 

@@ -69,3 +69,10 @@ def choice(name: str, value: Any, allowed: tuple[str, ...]) -> str:
     if value not in allowed:
         raise ValueError(f"{name} = {value!r} must be one of {', '.join(map(repr, allowed))}")
     return str(value)
+
+
+def count(name: str, value: Any, minimum: int = 1) -> int:
+    """An integer >= ``minimum`` (bools are not accepted)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
+        raise ValueError(f"{name} = {value!r} must be an integer >= {minimum}")
+    return int(value)

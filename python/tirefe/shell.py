@@ -627,6 +627,7 @@ class ShellModel:
         omega: float = 0.0,
         equilibrium: str = "linear",
         increments: int = 10,
+        cutbacks: int = 8,
     ) -> ShellModes:
         """The lowest ``k`` modes of every harmonic in ``n``.
 
@@ -650,6 +651,8 @@ class ShellModel:
         deformed radius (Newton-Raphson over ``increments`` equal load steps), and vibrates
         about the deformed geometry; a solve that does not converge raises
         :class:`tirefe.ConvergenceError` with the load factor reached and the last residual.
+        An increment that fails is retried from the last converged state with half the load
+        step, up to ``cutbacks`` times in all (``increments`` is then the initial step count).
         ``"linear"`` (default) uses the linear static state and the undeformed geometry.
         """
         ns = check.harmonics("n", n)
@@ -684,6 +687,7 @@ class ShellModel:
             loaded_zones=None if self.loaded_zones is None else list(self.loaded_zones),
             harmonic_overrides=self._override_spec(),
             equilibrium_conditions=self._equilibrium_spec(),
+            cutbacks=check.count("cutbacks", cutbacks, minimum=0),
         )
         nn = len(nodes["s"])
         per_gauss = {

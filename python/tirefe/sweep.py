@@ -174,13 +174,15 @@ def sweep_models(
     solver: str = "auto",
     equilibrium: str = "linear",
     increments: int = 10,
+    cutbacks: int = 8,
 ) -> SweepResult:
     """The lowest ``k`` modes of every model at every (pressure, omega) of the grid and every
     harmonic, as :meth:`tirefe.shell.ShellModel.modes` gives them one at a time.
 
     ``families``: ``"auto"`` (cos for every n, plus the torsional sin family at n = 0),
     ``"cos"``, ``"sin"`` or ``"both"``. ``threads``: the size of the worker pool (``None``: one
-    per CPU). ``solver``, ``equilibrium`` and ``increments`` as in ``ShellModel.modes``; the
+    per CPU). ``solver``, ``equilibrium``, ``increments`` and ``cutbacks`` as in
+    ``ShellModel.modes``; the
     equilibrium of each (model, pressure, omega) is solved once for all harmonics (none at
     pressure = omega = 0). A failing equilibrium (e.g. a shell free to translate under a load
     with an axial resultant) raises ``ValueError`` (:class:`tirefe.ConvergenceError` for a
@@ -214,6 +216,7 @@ def sweep_models(
         solver=solver,
         equilibrium=equilibrium,
         increments=increments,
+        cutbacks=check.count("cutbacks", cutbacks, minimum=0),
     )
     grid = (len(models), ps.size, oms.size, len(rows), int(k))
 

@@ -732,11 +732,14 @@ class Tire:
         elements_scale: int = 1,
         keep_shapes: bool = True,
         solver: str = "auto",
+        increments: int = 2,
     ) -> TireModes:
         """Free vibration of the unit about its inflated (and rotating) state.
 
         ``pressure`` (Pa) and ``speed`` (rad/s) default to the file's operating point.
-        Frequencies with a speed are rotating-frame ones without Coriolis coupling.
+        Frequencies with a speed are rotating-frame ones without Coriolis coupling. The
+        nonlinear equilibrium starts with ``increments`` load steps and halves a step that
+        fails (``ShellModel.modes``, ``cutbacks``).
         """
         model = self.shell_model(
             section=section, wheel=wheel, symmetry=symmetry, elements_scale=elements_scale
@@ -751,6 +754,7 @@ class Tire:
             equilibrium=equilibrium,
             keep_shapes=True,
             solver=solver,
+            increments=increments,
         )
         return TireModes.from_shell(
             res, self, section=section, symmetry=symmetry, wheel=wheel, keep_shapes=keep_shapes

@@ -162,6 +162,7 @@ def _solve_chunk(
         threads=options["threads"],
         solver=options["solver"],
         equilibrium=options["equilibrium"],
+        increments=2,  # as Tire.modes: two load steps, halved where Newton struggles
     )
 
 

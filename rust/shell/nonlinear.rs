@@ -368,6 +368,10 @@ pub struct NewtonOptions {
     /// Convergence: ||R|| <= tol ||lambda f_ext|| and ||delta d|| <= tol ||d|| (reduced dof).
     pub tol: f64,
     pub scheme: Scheme,
+    /// Newton only: how many times a failing increment may be retried from the last converged
+    /// state with half the load step (0: fail at once). With cutbacks, `increments` is the
+    /// initial step count and the load steps adapt to the problem.
+    pub cutbacks: usize,
 }
 
 impl Default for NewtonOptions {
@@ -377,6 +381,7 @@ impl Default for NewtonOptions {
             max_iterations: 30,
             tol: 1e-10,
             scheme: Scheme::Newton,
+            cutbacks: 0,
         }
     }
 }
@@ -570,16 +575,22 @@ impl ShellModel {
             load_factor: lambda,
             residual,
         };
-        for inc in 1..=opts.increments {
-            let lambda = inc as f64 / opts.increments as f64;
-            let mut rec = IncrementRecord {
-                load_factor: lambda,
-                iterations: 0,
-                residuals: Vec::new(),
-                load_norm: 0.0,
+        let mut step = 1.0 / opts.increments as f64;
+        let mut cuts = 0;
+        while converged_lambda < 1.0 {
+            let lambda = if converged_lambda + step >= 1.0 - 1e-12 {
+                1.0
+            } else {
+                converged_lambda + step
             };
             match opts.scheme {
                 Scheme::SelfCorrecting => {
+                    let mut rec = IncrementRecord {
+                        load_factor: lambda,
+                        iterations: 0,
+                        residuals: Vec::new(),
+                        load_norm: 0.0,
+                    };
                     let (mut res, load, mut kt) =
                         self.nonlinear_reduced_state(&r, &y, lambda, pressure, omega, true)?;
                     let rn = norm(&res);
@@ -603,63 +614,31 @@ impl ShellModel {
                     if !rn.is_finite() {
                         return Err(fail("non-finite residual".into(), converged_lambda, rn));
                     }
+                    history.push(rec);
                 }
                 Scheme::Newton => {
-                    let mut last_step = f64::INFINITY;
-                    loop {
-                        let (mut res, load, mut kt) =
-                            self.nonlinear_reduced_state(&r, &y, lambda, pressure, omega, true)?;
-                        let rn = norm(&res);
-                        rec.residuals.push(rn);
-                        rec.load_norm = load;
-                        if !rn.is_finite() {
-                            return Err(fail("non-finite residual".into(), converged_lambda, rn));
+                    let start = y.clone();
+                    match self.newton_increment(&r, &mut y, lambda, pressure, omega, opts)? {
+                        Ok(rec) => history.push(rec),
+                        Err(_) if cuts < opts.cutbacks => {
+                            // Retry from the last converged state with half the step.
+                            y = start;
+                            step *= 0.5;
+                            cuts += 1;
+                            continue;
                         }
-                        let yn = norm(&y);
-                        if rn <= opts.tol * load && (rn == 0.0 || last_step <= opts.tol * yn) {
-                            break;
+                        Err((reason, rn)) => {
+                            let reason = if cuts > 0 {
+                                format!("{reason} (after {cuts} step cutbacks)")
+                            } else {
+                                reason
+                            };
+                            return Err(fail(reason, converged_lambda, rn));
                         }
-                        if rn > 1e2 * rec.residuals[0] {
-                            return Err(fail(
-                                format!(
-                                    "residual growing ({rn:.3e} from {:.3e} at the start of the \
-                                     increment)",
-                                    rec.residuals[0]
-                                ),
-                                converged_lambda,
-                                rn,
-                            ));
-                        }
-                        if rec.iterations >= opts.max_iterations {
-                            return Err(fail(
-                                format!(
-                                    "{} iterations reached at load factor {lambda:.6}",
-                                    opts.max_iterations
-                                ),
-                                converged_lambda,
-                                rn,
-                            ));
-                        }
-                        if let Err(k) = solve_positive_pivots(&mut kt, &mut res) {
-                            return Err(fail(
-                                format!(
-                                    "non-positive pivot {k} of the reduced tangent at load \
-                                     factor {lambda:.6}"
-                                ),
-                                converged_lambda,
-                                rn,
-                            ));
-                        }
-                        for (a, b) in y.iter_mut().zip(&res) {
-                            *a -= b;
-                        }
-                        last_step = norm(&res);
-                        rec.iterations += 1;
                     }
                 }
             }
             converged_lambda = lambda;
-            history.push(rec);
         }
         let displacement = r.red.expand(&y);
         let prestress = self.prestress_nonlinear(displacement.clone(), pressure, omega)?;
@@ -668,6 +647,73 @@ impl ShellModel {
             prestress,
             history,
         })
+    }
+
+    /// Newton iterations of one load increment from `y` (updated in place) to load factor
+    /// `lambda`: the record, or why it failed and the last residual norm.
+    #[allow(clippy::type_complexity)]
+    fn newton_increment(
+        &self,
+        r: &Reduced,
+        y: &mut [f64],
+        lambda: f64,
+        pressure: f64,
+        omega: f64,
+        opts: &NewtonOptions,
+    ) -> Result<Result<IncrementRecord, (String, f64)>, CoreError> {
+        let mut rec = IncrementRecord {
+            load_factor: lambda,
+            iterations: 0,
+            residuals: Vec::new(),
+            load_norm: 0.0,
+        };
+        let mut last_step = f64::INFINITY;
+        loop {
+            let (mut res, load, mut kt) =
+                self.nonlinear_reduced_state(r, y, lambda, pressure, omega, true)?;
+            let rn = norm(&res);
+            rec.residuals.push(rn);
+            rec.load_norm = load;
+            if !rn.is_finite() {
+                return Ok(Err(("non-finite residual".into(), rn)));
+            }
+            let yn = norm(y);
+            if rn <= opts.tol * load && (rn == 0.0 || last_step <= opts.tol * yn) {
+                return Ok(Ok(rec));
+            }
+            if rn > 1e2 * rec.residuals[0] {
+                return Ok(Err((
+                    format!(
+                        "residual growing ({rn:.3e} from {:.3e} at the start of the increment)",
+                        rec.residuals[0]
+                    ),
+                    rn,
+                )));
+            }
+            if rec.iterations >= opts.max_iterations {
+                return Ok(Err((
+                    format!(
+                        "{} iterations reached at load factor {lambda:.6}",
+                        opts.max_iterations
+                    ),
+                    rn,
+                )));
+            }
+            if let Err(k) = solve_positive_pivots(&mut kt, &mut res) {
+                return Ok(Err((
+                    format!(
+                        "non-positive pivot {k} of the reduced tangent at load factor \
+                         {lambda:.6}"
+                    ),
+                    rn,
+                )));
+            }
+            for (a, b) in y.iter_mut().zip(&res) {
+                *a -= b;
+            }
+            last_step = norm(&res);
+            rec.iterations += 1;
+        }
     }
 
     /// The prestress of a nonlinear state: N = A eps + B k, M = B eps + D k at every Gauss point
