@@ -583,9 +583,14 @@ type MatricesOut<'py> = (
 /// The stiffness and mass matrices of one harmonic after the boundary conditions, axis
 /// regularity, kink ties and constraints (the matrices the eigen-solve sees), dense, SI units,
 /// with the full dof index of each reduced dof (slave dof are folded into their masters).
+/// With `pressure` or `omega`, K is the stiffness about the prestressed state that
+/// `shell_modes` uses for the same `equilibrium` ("linear": K + K_sigma + K_p + K_Omega;
+/// "nonlinear": about the deformed state).
 #[pyfunction]
 #[pyo3(signature = (segments, walls, mesh, bcs, constraints, n, family, gauss_points=8,
-                    rotary_inertia=false, harmonic_overrides=Vec::new()))]
+                    rotary_inertia=false, harmonic_overrides=Vec::new(), pressure=0.0,
+                    omega=0.0, equilibrium="linear", increments=10, cutbacks=8,
+                    loaded_zones=None, equilibrium_conditions=None))]
 #[allow(clippy::too_many_arguments)]
 fn shell_matrices<'py>(
     py: Python<'py>,
@@ -599,8 +604,29 @@ fn shell_matrices<'py>(
     gauss_points: usize,
     rotary_inertia: bool,
     harmonic_overrides: Vec<OverrideSpec>,
+    pressure: f64,
+    omega: f64,
+    equilibrium: &str,
+    increments: usize,
+    cutbacks: usize,
+    loaded_zones: Option<Vec<bool>>,
+    equilibrium_conditions: Option<OverrideSpec>,
 ) -> PyResult<MatricesOut<'py>> {
     let family = parse_family(family)?;
+    let nonlinear = match equilibrium {
+        "linear" => false,
+        "nonlinear" => true,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "equilibrium = {other:?} must be 'linear' or 'nonlinear'"
+            )))
+        }
+    };
+    let newton = NewtonOptions {
+        increments,
+        cutbacks,
+        ..Default::default()
+    };
     let spec = ShellSpec {
         segments,
         walls,
@@ -609,13 +635,25 @@ fn shell_matrices<'py>(
         constraints,
         gauss_points,
         rotary_inertia,
-        loaded_zones: None,
+        loaded_zones,
         overrides: harmonic_overrides,
-        equilibrium: None,
+        equilibrium: equilibrium_conditions,
     };
     let (k, m, free) = detached(py, "shell_matrices", move || {
         let model = spec.build()?;
-        let (k, m, red) = model.reduced_matrices(Harmonic { n, family })?;
+        let h = Harmonic { n, family };
+        let loaded = pressure != 0.0 || omega != 0.0 || !pressure.is_finite();
+        let (k, m, red) = match (loaded, nonlinear) {
+            (false, _) => model.reduced_matrices(h)?,
+            (true, false) => {
+                let p = model.prestress(pressure, omega)?;
+                model.prestressed_matrices(h, &p, Default::default())?
+            }
+            (true, true) => {
+                let eq = model.nonlinear_static(pressure, omega, &newton)?;
+                model.deformed_matrices(h, &eq.prestress)?
+            }
+        };
         Ok((k, m, red.free_dofs().to_vec()))
     })?;
     Ok((mat_to_numpy(py, &k)?, mat_to_numpy(py, &m)?, free))

@@ -264,3 +264,33 @@ def test_newton_cutbacks_recover_a_failing_load_step(tire):
     ref = m.modes(increments=10, cutbacks=0, **kw)
     np.testing.assert_allclose(cut.frequencies_hz, ref.frequencies_hz, rtol=1e-9)
     assert cut.history[-1][0] == 1.0 and len(cut.history) < len(ref.history)
+
+
+def test_static_equivalent_ring(tire):
+    # The ring from the shell's static stiffnesses (no fit): its radial branch against the
+    # shell's transverse family. Measured: +19 % at n = 1 (the ring's rigid belt misses the
+    # sidewall's share of the motion), +11 % at n = 2, within 7 % for n = 3..8.
+    eq = pe.equivalent_ring_static(tire)
+    ring = eq["ring"]
+    belt = tire.zones[0].wall
+    assert ring.K == pytest.approx(belt.A[1, 1] - belt.A[0, 1] ** 2 / belt.A[0, 0])
+    assert ring.k_w > 0 and ring.k_v > 0 and ring.N > 0
+    dev = eq["ring_radial"] / eq["shell_transverse"] - 1
+    assert np.all(np.abs(dev) < 0.25)
+    assert np.all(np.abs(dev[2:]) < 0.08)
+    # inflation stiffens the foundation
+    low = pe.equivalent_ring_static(tire, pressure=100e3)["ring"]
+    assert low.k_w < ring.k_w
+
+
+def test_prestressed_matrices_match_the_modes(tire):
+    # ShellModel.matrices about the inflated state (dense assembly) against modes (band
+    # assembly): the same pencil, eigenvalues to 1e-10.
+    import scipy.linalg
+
+    m = tire.shell_model(section="half")
+    for eq in ("linear", "nonlinear"):
+        K, M, _ = m.matrices(3, pressure=tire.pressure, equilibrium=eq)
+        ev = scipy.linalg.eigh(K, M, eigvals_only=True, subset_by_index=[0, 4])
+        ref = m.modes(n=3, k=5, pressure=tire.pressure, equilibrium=eq).eigenvalues[0]
+        np.testing.assert_allclose(ev, ref, rtol=1e-10)

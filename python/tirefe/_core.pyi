@@ -78,6 +78,13 @@ def shell_matrices(
     gauss_points: int = 8,
     rotary_inertia: bool = False,
     harmonic_overrides: list[tuple[int, list[tuple[int, list[str]]], list[object]]] = ...,
+    pressure: float = 0.0,
+    omega: float = 0.0,
+    equilibrium: str = "linear",
+    increments: int = 10,
+    cutbacks: int = 8,
+    loaded_zones: list[bool] | None = None,
+    equilibrium_conditions: tuple[int, list[tuple[int, list[str]]], list[object]] | None = None,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[int]]:
     """Reduced stiffness and mass matrices of one harmonic, and the full dof of each row."""
 

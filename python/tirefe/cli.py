@@ -276,6 +276,8 @@ def _cmd_example(args: argparse.Namespace) -> int:
     conv = pe.convergence(tire)
     say("equivalent ring parameters fitted to the shell model's frequencies")
     eq = pe.equivalent_ring(tire)
+    say("equivalent ring parameters from the shell model's static stiffnesses")
+    eqs = pe.equivalent_ring_static(tire)
     data = {
         "table1": ring,
         "table2": {k: v for k, v in t2.items() if k not in ("fixed", "movable")},
@@ -292,6 +294,11 @@ def _cmd_example(args: argparse.Namespace) -> int:
             "rms_relative_residual": eq["fit"].rms_relative_residual,
             "max_abs_relative_residual": eq["fit"].max_abs_relative_residual,
         },
+        "equivalent_ring_static": {
+            "parameters": eqs["ring"].to_dict(),
+            "ring_radial_hz": [float(f) for f in eqs["ring_radial"]],
+            "shell_transverse_hz": [float(f) for f in eqs["shell_transverse"]],
+        },
     }
     if args.json:
         text = json.dumps(data, indent=2, allow_nan=True)
@@ -301,7 +308,7 @@ def _cmd_example(args: argparse.Namespace) -> int:
             Path(args.json).write_text(text + "\n", encoding="utf-8")
     if args.json != "-":
         _print_comparison(ring, fit)
-        _print_table2(t2, conv, eq)
+        _print_table2(t2, conv, eq, eqs)
     if args.plot:
         from .plot import ring_figures, tire_figures
 
@@ -315,7 +322,9 @@ def _cmd_example(args: argparse.Namespace) -> int:
     return 0
 
 
-def _print_table2(t2: dict[str, Any], conv: dict[str, Any], eq: dict[str, Any]) -> None:
+def _print_table2(
+    t2: dict[str, Any], conv: dict[str, Any], eq: dict[str, Any], eqs: dict[str, Any]
+) -> None:
     print(f"\nTable 2, shell model, {t2['tire']} at {t2['pressure_pa']:.0f} Pa, fixed wheel (Hz)")
     print("  n | transverse mw = 3: model  paper    dev | tangential mv = 1: model  paper    dev")
     by = {(r["family"], r["n"]): r for r in t2["rows"]}
@@ -356,6 +365,16 @@ def _print_table2(t2: dict[str, Any], conv: dict[str, Any], eq: dict[str, Any]) 
         f"K = {p.K:.3g} N/m, N = {p.N:.3g} N/m; rms deviation "
         f"{100 * f.rms_relative_residual:.1f} %, max {100 * f.max_abs_relative_residual:.1f} %"
     )
+    q = eqs["ring"]
+    print(
+        "equivalent ring from the shell's static stiffnesses (belt moved rigidly, the rest "
+        f"condensed; K, D of the belt wall; N the belt's hoop resultant): k_w = {q.k_w:.3g} "
+        f"N/m^3, k_v = {q.k_v:.3g} N/m^3, D = {q.D:.3g} N m, K = {q.K:.3g} N/m, N = "
+        f"{q.N:.3g} N/m"
+    )
+    print("  n | shell transverse | static ring radial |   dev")
+    for n, a, b in zip(range(1, 9), eqs["shell_transverse"], eqs["ring_radial"]):
+        print(f" {n:2d} | {a:16.1f} | {b:18.1f} | {100 * (b / a - 1):+5.1f}%")
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:

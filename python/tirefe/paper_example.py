@@ -18,6 +18,7 @@ All frequencies in Hz, SI units elsewhere.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -26,6 +27,7 @@ import numpy as np
 
 from .reference import paper_tables
 from .ring_fit import FrequencyMeasurement, RingFit, fit_ring
+from .shell import Arc, Line
 from .tire import Tire, TireModes
 
 #: Harmonics of Table 2.
@@ -216,3 +218,111 @@ def equivalent_ring(
     rho_h = (masses[belt.name] + sidewalls / 3) / (2 * np.pi * tire.crown_radius * width)
     fit: RingFit = fit_ring(meas, R=tire.crown_radius, b=width, rho_h=rho_h)
     return {"fit": fit, "measurements": meas, "R": tire.crown_radius, "b": width}
+
+
+def _belt_rigid_motion(tire: Tire, model: Any, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(full dof vector, belt node flags) of the belt's rigid motion in the full-section model:
+    n = 0 (sin family) a rotation of 1 rad about the axis (v = r, dv/ds = cos psi); n = 1 (cos
+    family) a translation of 1 m in the wheel plane (u = cos psi, w = sin psi, v = -1,
+    du/ds = -sin psi / R1)."""
+    nodes = model.nodes
+    belt_wall = tire.zones[0].wall
+    seg_is_belt = [w is belt_wall for w in model.walls]
+    x = np.zeros((len(nodes["s"]), 6))
+    on = np.zeros(len(nodes["s"]), bool)
+    for e, (a, b) in enumerate(nodes["element_nodes"]):
+        seg = int(nodes["element_zone"][e])
+        if not seg_is_belt[seg]:
+            continue
+        piece = model.segments[seg]
+        if isinstance(piece, Arc):
+            inv_r1 = (1.0 if piece.ccw else -1.0) / math.dist(piece.start, piece.centre)
+        elif isinstance(piece, Line):
+            inv_r1 = 0.0
+        else:
+            raise ValueError("the static equivalent ring needs a belt of lines and arcs")
+        for i in (a, b):
+            on[i] = True
+            c, s = math.cos(nodes["psi"][i]), math.sin(nodes["psi"][i])
+            if n == 0:
+                x[i, 2], x[i, 5] = nodes["r"][i], c
+            else:
+                x[i, 0], x[i, 1], x[i, 2], x[i, 4] = s, c, -1.0, -s * inv_r1
+    return x.ravel(), on
+
+
+def equivalent_ring_static(
+    tire: Tire, *, equilibrium: str = "nonlinear", pressure: float | None = None
+) -> dict[str, Any]:
+    """Ring parameters from the shell model's static stiffnesses at the operating pressure.
+
+    The foundation: the belt zone is moved rigidly in the full-section, fixed-wheel model and
+    everything else is condensed out (K_BB - K_BF K_FF^-1 K_FB with the stiffness about the
+    inflated state): the n = 0 rotation gives the tangential stiffness, U = k_v (R theta)^2
+    2 pi R b / 2, and the n = 1 translation the sum, U = pi R b (k_w + k_v) X^2 / 2. The ring
+    itself: K = A22 - A12^2 / A11 and D = D*22 (= D - B A^-1 B, reference-independent) of the
+    belt wall, the pretension N the shell's mean hoop resultant N_theta over the belt, rho h
+    the paper's rule (belt plus a third of the sidewalls over the belt area), R the crown
+    radius, b the belt width. Returns the ring and its frequencies beside the shell's Table 2
+    families.
+    """
+    from .ring import RingParameters
+
+    p = tire.pressure if pressure is None else pressure
+    model = tire.shell_model(section="full")
+    belt = tire.zones[0]
+    width = 2 * abs(tire.pieces[0].point_at(min(belt.s_end, tire.pieces[0].length))[1])
+    R = tire.crown_radius
+    energy = {}
+    for n, fam in ((0, "sin"), (1, "cos")):
+        K, _, dofs = model.matrices(
+            n, fam, pressure=p, omega=tire.speed, equilibrium=equilibrium, increments=2
+        )
+        x_full, on = _belt_rigid_motion(tire, model, n)
+        nodes_of = dofs // 6
+        fixed = on[nodes_of]
+        xb = x_full[dofs[fixed]]
+        kbb = K[np.ix_(fixed, fixed)]
+        kbf = K[np.ix_(fixed, ~fixed)]
+        kff = K[np.ix_(~fixed, ~fixed)]
+        condensed = kbb - kbf @ np.linalg.solve(kff, kbf.T)
+        energy[n] = 0.5 * float(xb @ condensed @ xb)
+    k_v = 2 * energy[0] / (2 * math.pi * R * width * R**2)
+    k_w = 2 * energy[1] / (math.pi * R * width) - k_v
+    A, B, D = belt.wall.A, belt.wall.B, belt.wall.D
+    d_star = D - B @ np.linalg.solve(A, B)
+    res = tire.modes(n=[1], k=1, section="half", equilibrium=equilibrium, pressure=p)
+    belt_el = [
+        e
+        for e in range(len(res.shell.element_zone))
+        if int(res.shell.element_zone[e]) < len(tire.zone_pieces()[0][1])
+    ]
+    n_hoop = float(np.mean(res.shell.n_theta[belt_el])) if res.shell.n_theta is not None else 0.0
+    masses = tire.mass()
+    sidewalls = sum(v for k, v in masses.items() if k not in (belt.name, "wheel"))
+    rho_h = (masses[belt.name] + sidewalls / 3) / (2 * math.pi * R * width)
+    ring = RingParameters(
+        R=R,
+        b=width,
+        rho_h=rho_h,
+        D=float(d_star[1, 1]),
+        K=float(A[1, 1] - A[0, 1] ** 2 / A[0, 0]),
+        k_w=k_w,
+        k_v=k_v,
+        N=max(n_hoop, 0.0),
+        M=tire.wheel.mass,
+    )
+    shell = families(
+        tire.modes(n=TABLE2_N, k=12, section="half", equilibrium=equilibrium, pressure=p)
+    )
+    spec = ring.spectrum(range(0, 9))
+    _, radial = spec.branch_frequencies("radial")
+    _, tangential = spec.branch_frequencies("tangential")
+    return {
+        "ring": ring,
+        "shell_transverse": shell.transverse,
+        "shell_tangential": shell.tangential,
+        "ring_radial": radial[1:],
+        "ring_tangential": tangential[1:],
+        "energies": energy,
+    }

@@ -598,13 +598,26 @@ class ShellModel:
             self._constraint_spec(self.constraints),
         )
 
-    def matrices(self, n: int, family: str = "cos") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def matrices(
+        self,
+        n: int,
+        family: str = "cos",
+        *,
+        pressure: float = 0.0,
+        omega: float = 0.0,
+        equilibrium: str = "linear",
+        increments: int = 10,
+        cutbacks: int = 8,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Stiffness and mass matrices of harmonic ``n`` as the eigen-solve sees them (after the
         boundary conditions, axis regularity, kink ties and constraints): ``(K, M, dofs)`` with
         ``dofs`` the full dof index (``6 * node + dof``) of each row. Dense; SI units (the
-        circumferential integral included: 2 pi for n = 0, pi for n >= 1)."""
+        circumferential integral included: 2 pi for n = 0, pi for n >= 1). With ``pressure``
+        (Pa) or ``omega`` (rad/s), K is the stiffness about the prestressed state that
+        :meth:`modes` uses for the same ``equilibrium`` (symmetrised)."""
         n = check.harmonic("n", n)
         check.choice("family", family, ("cos", "sin"))
+        check.choice("equilibrium", equilibrium, ("linear", "nonlinear"))
         k, m, free = _core.shell_matrices(
             *self._core_spec(),
             n,
@@ -612,6 +625,13 @@ class ShellModel:
             gauss_points=self.gauss_points,
             rotary_inertia=self.rotary_inertia,
             harmonic_overrides=self._override_spec(),
+            pressure=check.finite("pressure", pressure),
+            omega=check.finite("omega", omega),
+            equilibrium=equilibrium,
+            increments=check.count("increments", increments),
+            cutbacks=check.count("cutbacks", cutbacks, minimum=0),
+            loaded_zones=None if self.loaded_zones is None else list(self.loaded_zones),
+            equilibrium_conditions=self._equilibrium_spec(),
         )
         return k, m, np.array(free)
 

@@ -12,6 +12,7 @@ pub mod banded;
 pub mod dense;
 pub mod select;
 pub mod shift_invert;
+pub mod subset;
 
 pub use banded::{BandCholesky, SymBand};
 pub use dense::{generalized_eigh, GeneralizedEigen};
@@ -19,3 +20,4 @@ pub use select::{
     lowest_eigenpairs, lowest_eigenpairs_band, EigenOptions, Method, AUTO_DENSE_MAX_DOF,
 };
 pub use shift_invert::{shift_invert_lowest, ShiftInvertEigen, ShiftInvertOptions};
+pub use subset::lowest_dense_subset;

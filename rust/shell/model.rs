@@ -947,7 +947,21 @@ impl ShellModel {
         solver: &EigenOptions,
     ) -> Result<Modes, CoreError> {
         let h = Harmonic { n, family };
-        let red = self.reduction_for_modes(h, k)?;
+        self.reduction_for_modes(h, k)?;
+        let (kr, mr, red) = self.prestressed_matrices(h, prestress, terms)?;
+        self.modes_of_pencil(h, &red, &kr, &mr, k, solver)
+    }
+
+    /// The reduced K + K_sigma + K_p + K_Omega about `prestress` (symmetrised, the stiffness
+    /// [`ShellModel::modes_prestressed`] uses) and the reduced mass, dense, with the reduction
+    /// of harmonic `h`.
+    pub fn prestressed_matrices(
+        &self,
+        h: Harmonic,
+        prestress: &Prestress,
+        terms: PrestressTerms,
+    ) -> Result<(Mat<f64>, Mat<f64>, Reduction), CoreError> {
+        let red = self.reduction(h)?;
         let g = self.assemble(h)?;
         let ps = self.prestress_matrices(h, prestress, terms)?;
         let kt = &g.k + &ps.sum();
@@ -956,7 +970,7 @@ impl ShellModel {
             0.5 * (kr[(i, j)] + kr[(j, i)])
         });
         let mr = red.reduce_matrix(&g.m);
-        self.modes_of_pencil(h, &red, &kr, &mr, k, solver)
+        Ok((kr, mr, red))
     }
 }
 

@@ -921,15 +921,15 @@ impl ShellModel {
 
     /// [`ShellModel::modes_deformed`] through the dense global matrices (the reference of the
     /// band assembly in tests).
-    pub fn modes_deformed_dense_assembly(
+    /// The reduced tangent stiffness about the deformed state of a nonlinear `prestress`
+    /// (the stiffness [`ShellModel::modes_deformed`] uses: K about the deformed geometry with
+    /// its follower-pressure part, K_sigma, K_Omega; symmetrised) and the reduced mass, dense,
+    /// with the reduction of harmonic `h`.
+    pub fn deformed_matrices(
         &self,
-        n: u32,
-        family: Family,
-        k: usize,
+        h: Harmonic,
         prestress: &Prestress,
-        solver: &crate::eigen::EigenOptions,
-    ) -> Result<super::model::Modes, CoreError> {
-        let h = Harmonic { n, family };
+    ) -> Result<(Mat<f64>, Mat<f64>, Reduction), CoreError> {
         if prestress.displacement.len() != self.n_dof() {
             return Err(CoreError::Shape {
                 what: "prestress displacement (for the deformed geometry)",
@@ -937,7 +937,7 @@ impl ShellModel {
                 got: format!("{} dof", prestress.displacement.len()),
             });
         }
-        let red = self.reduction_for_modes(h, k)?;
+        let red = self.reduction(h)?;
         let g = self.assemble(h)?;
         let terms = super::prestress::PrestressTerms {
             initial_stress: true,
@@ -974,6 +974,20 @@ impl ShellModel {
             0.5 * (kr[(i, j)] + kr[(j, i)])
         });
         let mr = red.reduce_matrix(&g.m);
+        Ok((kr, mr, red))
+    }
+
+    pub fn modes_deformed_dense_assembly(
+        &self,
+        n: u32,
+        family: Family,
+        k: usize,
+        prestress: &Prestress,
+        solver: &crate::eigen::EigenOptions,
+    ) -> Result<super::model::Modes, CoreError> {
+        let h = Harmonic { n, family };
+        self.reduction_for_modes(h, k)?;
+        let (kr, mr, red) = self.deformed_matrices(h, prestress)?;
         self.modes_of_pencil(h, &red, &kr, &mr, k, solver)
     }
 }
