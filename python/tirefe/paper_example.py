@@ -36,26 +36,36 @@ TABLE2_N = tuple(range(1, 9))
 
 @dataclass(frozen=True)
 class Families:
-    """The two Table 2 families of one solve: frequencies (Hz) per n, NaN where not found."""
+    """The two Table 2 families of one solve and the next two of the paper's Figure 10 (the
+    lowest mode with mw = 5, the second v-dominated mode): frequencies (Hz) per n, NaN where
+    not found."""
 
     n: tuple[int, ...]
     transverse: np.ndarray
     tangential: np.ndarray
+    transverse_next: np.ndarray | None = None
+    tangential_next: np.ndarray | None = None
 
 
 def families(modes: TireModes, n: Iterable[int] = TABLE2_N) -> Families:
     """Pick the transverse (mw = 3) and tangential (v-dominant) families (module docs)."""
     ns = tuple(n)
-    tr, tg = [], []
+    tr, tg, tr2, tg2 = [], [], [], []
     for nn in ns:
         i = modes.shell.row(nn)
         f, mw, dom = modes.frequencies_hz[i], modes.mw[i], modes.dominant[i]
         live = [j for j in range(len(f)) if f[j] > 1e-6 * f.max()]  # skip 0 Hz rigid modes
         jt = next((j for j in live if mw[j] == 3), None)
-        jg = next((j for j in live if dom[j] == "v" and j != jt), None)
-        tr.append(np.nan if jt is None else f[jt])
-        tg.append(np.nan if jg is None else f[jg])
-    return Families(ns, np.array(tr), np.array(tg))
+        tangential = [j for j in live if dom[j] == "v" and j != jt]
+        jt2 = next((j for j in live if mw[j] == 5 and dom[j] != "v"), None)
+        for out, j in (
+            (tr, jt),
+            (tg, tangential[0] if tangential else None),
+            (tr2, jt2),
+            (tg2, tangential[1] if len(tangential) > 1 else None),
+        ):
+            out.append(np.nan if j is None else f[j])
+    return Families(ns, np.array(tr), np.array(tg), np.array(tr2), np.array(tg2))
 
 
 def table2(

@@ -316,6 +316,19 @@ def tire_frequencies(table: dict[str, Any], *, ax: Any = None, paper: bool = Tru
             color=colour,
             label=f"{label}, movable wheel",
         )
+    for name, colour, label in (
+        ("transverse_next", "tab:blue", "mw = 5"),
+        ("tangential_next", "tab:red", "next tangential (mv = 3)"),
+    ):
+        ax.plot(
+            ff.n,
+            getattr(ff, name),
+            "s--",
+            ms=4,
+            color=colour,
+            alpha=0.6,
+            label=f"{label}, fixed wheel",
+        )
     n1 = [f for f in table["movable_n1_hz"][:2]]
     ax.plot([1] * len(n1), n1, "o", mfc="none", ms=10, color="tab:blue")
     if paper:
