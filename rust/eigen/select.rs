@@ -4,7 +4,7 @@
 use faer::MatRef;
 
 use super::banded::SymBand;
-use super::dense::{lowest_dense_shift_invert, GeneralizedEigen};
+use super::dense::GeneralizedEigen;
 use super::shift_invert::{shift_invert_lowest, ShiftInvertOptions};
 use crate::error::CoreError;
 
@@ -132,7 +132,7 @@ pub fn lowest_eigenpairs_band(
                 vectors: r.vectors,
             })
         }
-        _ => lowest_dense_shift_invert(kb, mb, count, options.shift_invert.sigma),
+        _ => super::subset::lowest_dense_subset(kb, mb, count, options.shift_invert.sigma),
     }
 }
 

@@ -13,8 +13,12 @@
 //! 4. y = Q z, x = L^-T y, M-normalised, and lambda the Rayleigh quotient x^T K x, exactly as
 //!    the full dense routine does.
 //!
-//! Cost: 4/3 n^3 for the tridiagonalisation plus O(n^2 count) against the ~ 4/3 n^3 + the
-//! implicit QR / divide-and-conquer and the n^3 back-transformation of all vectors.
+//! Cost: 4/3 n^3 for the tridiagonalisation (one fused pass over the trailing block per step)
+//! plus O(n^2 count), against the full decomposition's tridiagonalisation, tridiagonal solver
+//! and back-transformation of all n vectors. Measured with the ignored test `subset_timing`
+//! (release, 2-core machine under load, 10 pairs, best of 10-50): about 2x faster than
+//! `lowest_dense_shift_invert` from 58 to 250 dof (e.g. 0.26-0.39 / 0.70-0.76 ms at 58,
+//! 1.8-2.5 / 5.2-5.9 ms at 150, 7.2-8.8 / 14-16 ms at 250 on FE-like pencils).
 
 use faer::Mat;
 
@@ -70,35 +74,48 @@ pub fn lowest_dense_subset(
         });
     }
     m.cholesky("mass matrix M")?;
-    let (chol, _sigma) = crate::eigen::shift_invert::factor_shifted(k, m, sigma)?;
+    let (chol, shift) = crate::eigen::shift_invert::factor_shifted(k, m, sigma)?;
 
-    // C = L^-1 M L^-T exactly as the full dense routine forms it: Z = L^-1 M column by column,
-    // then C = L^-1 Z^T, then symmetrised.
-    let md = m.to_dense();
-    let mut z = Mat::<f64>::zeros(n, n);
-    let mut col = vec![0.0; n];
+    // C = L^-1 M L^-T, the same matrix the full dense routine forms, but with all right-hand
+    // sides at once (row operations on row-major storage, contiguous and independent across
+    // columns, instead of n latency-bound single-vector band solves): X = L^-1 M (row i of X
+    // vanishes beyond column i + b), then C^T = L^-1 X^T, then symmetrised.
+    let b = chol.half_bandwidth();
+    let w = b + 1;
+    let ld = chol.l_dense();
+    let mut lband = vec![0.0; n * w];
+    let mut rdiag = vec![0.0; n];
     for j in 0..n {
-        col.copy_from_slice(md.col_as_slice(j));
-        chol.solve_lower_in_place(&mut col);
-        z.col_as_slice_mut(j).copy_from_slice(&col);
-    }
-    let mut c = Mat::<f64>::zeros(n, n);
-    for j in 0..n {
-        for (i, v) in col.iter_mut().enumerate() {
-            *v = z[(j, i)];
+        for r in 0..w.min(n - j) {
+            lband[j * w + r] = ld[(j + r, j)];
         }
-        chol.solve_lower_in_place(&mut col);
-        c.col_as_slice_mut(j).copy_from_slice(&col);
+        rdiag[j] = 1.0 / ld[(j, j)];
     }
-    // Column-major, lower triangle used.
-    let mut a = vec![0.0; n * n];
+    drop(ld);
+    let md = m.to_dense();
+    let mut rows = vec![0.0; n * n];
+    // M is symmetric: its row i is its column i.
+    for i in 0..n {
+        rows[i * n..(i + 1) * n].copy_from_slice(md.col_as_slice(i));
+    }
+    drop(md);
+    forward_rows(&mut rows, n, &lband, w, &rdiag, |j| (j + w).min(n));
+    let mut rows_t = vec![0.0; n * n];
+    for i in 0..n {
+        for (c, v) in rows_t[i * n..(i + 1) * n].iter_mut().enumerate() {
+            *v = rows[c * n + i];
+        }
+    }
+    forward_rows(&mut rows_t, n, &lband, w, &rdiag, |_| n);
+    // rows_t holds C^T row-major, i.e. C column-major; lower triangle, symmetrised.
+    let mut a = rows;
     for j in 0..n {
         for i in j..n {
-            a[j * n + i] = 0.5 * (c[(i, j)] + c[(j, i)]);
+            a[j * n + i] = 0.5 * (rows_t[j * n + i] + rows_t[i * n + j]);
         }
     }
-    drop(c);
-    drop(z);
+    drop(rows_t);
+    let mut col = vec![0.0; n];
 
     let y = largest_symmetric_eigenvectors(&mut a, n, count)?;
 
@@ -125,6 +142,50 @@ pub fn lowest_dense_subset(
         values.push(lambda);
         vectors.col_as_slice_mut(j).copy_from_slice(&col);
     }
+    // One step of subspace iteration with Rayleigh-Ritz on the pencil itself: Z = (K - sigma
+    // M)^-1 M X, then the count x count pencil (Z^T K Z, Z^T M Z). The tridiagonal inverse
+    // iteration leaves O(ulp ||C||) in every vector; near-zero (rigid-body) eigenvalues, whose
+    // Rayleigh quotients carry that error times ||K||, come out at 1e-13 of the first elastic
+    // one instead of round-off without this step (the free-shell rigid-mode requirement).
+    let mut z = Mat::<f64>::zeros(n, count);
+    let mut scales = vec![0.0; count];
+    for j in 0..count {
+        m.mul_vec(vectors.col_as_slice(j), &mut mx);
+        chol.solve_in_place(&mut mx);
+        // Unit M-norm columns keep the projected mass near the identity (the rigid columns
+        // grow by 1 / |lambda - sigma|, the others much less).
+        m.mul_vec(&mx, &mut kx);
+        let norm2: f64 = mx.iter().zip(&kx).map(|(a, b)| a * b).sum();
+        if !(norm2.is_finite() && norm2 > 0.0) {
+            return Err(no_convergence(count));
+        }
+        let inv = 1.0 / norm2.sqrt();
+        scales[j] = inv;
+        for (dst, v) in z.col_as_slice_mut(j).iter_mut().zip(&mx) {
+            *dst = v * inv;
+        }
+    }
+    // The shifted projection needs no product with K (whose cancellation would put the
+    // rigid eigenvalues at round-off of ||K||): (K - sigma M) z_j = s_j M x_j, so
+    // z_i^T (K - sigma M) z_j = s_j (M z_i)^T x_j.
+    let mut mz = Mat::<f64>::zeros(n, count);
+    for j in 0..count {
+        m.mul_vec(z.col_as_slice(j), mz.col_as_slice_mut(j));
+    }
+    let shifted = |i: usize, j: usize| -> f64 {
+        scales[j] * (0..n).map(|r| mz[(r, i)] * vectors[(r, j)]).sum::<f64>()
+    };
+    let kr = Mat::from_fn(count, count, |i, j| 0.5 * (shifted(i, j) + shifted(j, i)));
+    let mr = Mat::from_fn(count, count, |i, j| {
+        let a: f64 = (0..n).map(|r| z[(r, i)] * mz[(r, j)]).sum();
+        let b: f64 = (0..n).map(|r| z[(r, j)] * mz[(r, i)]).sum();
+        0.5 * (a + b)
+    });
+    if let Ok(small) = crate::eigen::dense::generalized_eigh(kr.as_ref(), mr.as_ref()) {
+        let q = &small.vectors;
+        vectors = &z * q;
+        values = small.values.iter().map(|t| t + shift).collect();
+    }
     // Rayleigh quotients can swap nearly equal neighbours: keep the order ascending.
     let mut order: Vec<usize> = (0..count).collect();
     order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
@@ -134,6 +195,37 @@ pub fn lowest_dense_subset(
         values: values_sorted,
         vectors: vectors_sorted,
     })
+}
+
+/// X <- L^-1 X for X row-major n x n and L lower triangular with half-bandwidth w - 1 (band
+/// columns in `lband`, reciprocal diagonal in `rdiag`); row j of the result is nonzero only in
+/// columns below `support(j)`.
+fn forward_rows(
+    x: &mut [f64],
+    n: usize,
+    lband: &[f64],
+    w: usize,
+    rdiag: &[f64],
+    support: impl Fn(usize) -> usize,
+) {
+    for j in 0..n {
+        let hi = support(j);
+        let (top, bottom) = x.split_at_mut((j + 1) * n);
+        let rj = &mut top[j * n..j * n + hi];
+        let s = rdiag[j];
+        rj.iter_mut().for_each(|v| *v *= s);
+        let rj: &[f64] = rj;
+        for r in 1..w.min(n - j) {
+            let l = lband[j * w + r];
+            if l == 0.0 {
+                continue;
+            }
+            let ri = &mut bottom[(r - 1) * n..(r - 1) * n + hi];
+            for (vi, &vj) in ri.iter_mut().zip(rj) {
+                *vi -= l * vj;
+            }
+        }
+    }
 }
 
 /// Orthonormal eigenvectors (column-major n x count, by descending eigenvalue) of the `count`
@@ -178,67 +270,106 @@ fn largest_symmetric_eigenvectors(
 /// Householder reduction of the symmetric matrix in the lower triangle of `a` (column-major
 /// n x n) to tridiagonal T = Q^T A Q: diagonal `d`, subdiagonal `e`. Reflector j is
 /// H_j = I - tau_j v v^T acting on rows j+1.., with v (v_0 = 1) stored in a[j+1.., j].
+///
+/// Each step makes one pass over the trailing block: the rank-2 update of step j is fused
+/// with the symmetric matrix-vector product of step j + 1 (whose reflector needs only the
+/// first updated column).
 fn tridiagonalize(a: &mut [f64], n: usize, d: &mut [f64], e: &mut [f64], tau: &mut [f64]) {
+    if n == 0 {
+        return;
+    }
+    d[0] = a[0];
+    if n == 1 {
+        return;
+    }
     let mut p = vec![0.0; n];
-    for j in 0..n.saturating_sub(1) {
-        d[j] = a[j * n + j];
-        let (head, tail) = a.split_at_mut((j + 1) * n);
-        let x = &mut head[j * n + j + 1..(j + 1) * n];
-        let alpha = x[0];
-        let sigma2: f64 = x[1..].iter().map(|v| v * v).sum();
-        if sigma2 == 0.0 {
-            // Already reduced: H_j = I.
-            e[j] = alpha;
-            tau[j] = 0.0;
-            x[0] = 1.0;
-            continue;
-        }
-        let norm = (alpha * alpha + sigma2).sqrt();
-        let beta = if alpha >= 0.0 { -norm } else { norm };
-        let t = (beta - alpha) / beta;
-        let inv = 1.0 / (alpha - beta);
-        x[0] = 1.0;
-        x[1..].iter_mut().for_each(|v| *v *= inv);
-        e[j] = beta;
-        tau[j] = t;
-        let v: &[f64] = x;
-        // Trailing block B = A[j+1.., j+1..] (order mm), lower triangle in `tail`, local
-        // column c at tail[c n + (j+1+c)..].
-        let mm = n - j - 1;
-        let off = j + 1;
-        let pp = &mut p[..mm];
-        pp.fill(0.0);
-        // p = B v (lower-triangle symv).
+    let mut w = vec![0.0; n];
+    // Reflector 0 and p = B v for the block of rows/columns 1...
+    {
+        let (head, tail) = a.split_at_mut(n);
+        let (beta, t) = make_reflector(&mut head[1..n]);
+        e[0] = beta;
+        tau[0] = t;
+        let v = &head[1..n];
+        let mm = n - 1;
         for c in 0..mm {
-            let colb = &tail[c * n + off + c..(c + 1) * n];
+            let colb = &tail[c * n + 1 + c..(c + 1) * n];
             let vc = v[c];
             let mut acc = colb[0] * vc;
-            let (ps, vs) = (&mut pp[c + 1..], &v[c + 1..]);
+            let (ps, vs) = (&mut p[c + 1..mm], &v[c + 1..]);
             for ((pi, &vi), &bi) in ps.iter_mut().zip(vs).zip(&colb[1..]) {
                 *pi += bi * vc;
                 acc += bi * vi;
             }
-            pp[c] += acc;
+            p[c] += acc;
         }
-        // p = tau B v, w = p - (tau/2)(p^T v) v.
-        pp.iter_mut().for_each(|pi| *pi *= t);
+    }
+    for j in 0..n - 1 {
+        let mm = n - j - 1;
+        let (head, tail) = a.split_at_mut((j + 1) * n);
+        let v = &head[j * n + j + 1..(j + 1) * n];
+        let t = tau[j];
+        // w = t p - (t/2)(t p^T v) v.
+        let (pp, ww) = (&mut p[..mm], &mut w[..mm]);
         let pv: f64 = pp.iter().zip(v).map(|(a, b)| a * b).sum();
-        let kk = 0.5 * t * pv;
-        for (pi, &vi) in pp.iter_mut().zip(v) {
-            *pi -= kk * vi;
+        let kk = 0.5 * t * t * pv;
+        for ((wi, &pi), &vi) in ww.iter_mut().zip(pp.iter()).zip(v) {
+            *wi = t * pi - kk * vi;
         }
-        // B -= v w^T + w v^T (lower triangle).
-        for c in 0..mm {
-            let colb = &mut tail[c * n + off + c..(c + 1) * n];
-            let (wc, vc) = (pp[c], v[c]);
-            for ((bi, &vi), &wi) in colb.iter_mut().zip(&v[c..]).zip(&pp[c..]) {
+        // First column of the trailing block, then the next reflector from it.
+        let (t0, trest) = tail.split_at_mut(n);
+        let col0 = &mut t0[j + 1..n];
+        let (w0, v0) = (ww[0], v[0]);
+        for ((bi, &vi), &wi) in col0.iter_mut().zip(v).zip(ww.iter()) {
+            *bi -= vi * w0 + wi * v0;
+        }
+        d[j + 1] = col0[0];
+        if mm == 1 {
+            break;
+        }
+        let (beta, tn) = make_reflector(&mut col0[1..]);
+        e[j + 1] = beta;
+        tau[j + 1] = tn;
+        let vn = &col0[1..];
+        let pn = &mut pp[..mm - 1];
+        pn.fill(0.0);
+        // Remaining columns: rank-2 update of step j, then symv of step j + 1.
+        for c in 1..mm {
+            let col = j + 1 + c;
+            let colb = &mut trest[(c - 1) * n + col..c * n];
+            let (wc, vc) = (ww[c], v[c]);
+            for ((bi, &vi), &wi) in colb.iter_mut().zip(&v[c..]).zip(&ww[c..]) {
                 *bi -= vi * wc + wi * vc;
             }
+            let cn = c - 1;
+            let vnc = vn[cn];
+            let mut acc = colb[0] * vnc;
+            let (ps, vs) = (&mut pn[cn + 1..], &vn[cn + 1..]);
+            for ((pi, &vi), &bi) in ps.iter_mut().zip(vs).zip(&colb[1..]) {
+                *pi += bi * vnc;
+                acc += bi * vi;
+            }
+            pn[cn] += acc;
         }
     }
-    if n > 0 {
-        d[n - 1] = a[(n - 1) * n + n - 1];
+}
+
+/// Householder reflector of x in place: (I - tau v v^T) x = beta e_1 with v (v_0 = 1) written
+/// over x; returns (beta, tau), tau = 0 when x is already a multiple of e_1.
+fn make_reflector(x: &mut [f64]) -> (f64, f64) {
+    let alpha = x[0];
+    let sigma2: f64 = x[1..].iter().map(|v| v * v).sum();
+    if sigma2 == 0.0 {
+        x[0] = 1.0;
+        return (alpha, 0.0);
     }
+    let norm = (alpha * alpha + sigma2).sqrt();
+    let beta = if alpha >= 0.0 { -norm } else { norm };
+    let t = (beta - alpha) / beta;
+    let inv = 1.0 / (alpha - beta);
+    x[0] = 1.0;
+    x[1..].iter_mut().for_each(|v| *v *= inv);
+    (beta, t)
 }
 
 /// The `count` largest eigenvalues of the symmetric tridiagonal (d, e), descending, by
@@ -668,6 +799,29 @@ mod tests {
             eprintln!(
                 "FE-like n {n:4} k 10: full dense {old:7.3} ms, subset {new:7.3} ms, ratio {:.2}",
                 old / new
+            );
+        }
+        // Stage break-down of the reduced standard problem (random symmetric A).
+        for n in [58usize, 150, 250] {
+            let mut rng = Lcg(9);
+            let a0 = dense_spd(n, 1.0, &mut rng);
+            let mut a = vec![0.0; n * n];
+            let (mut d, mut e, mut tau) = (vec![0.0; n], vec![0.0; n - 1], vec![0.0; n - 1]);
+            let tri = best_of(10, || {
+                for j in 0..n {
+                    for i in j..n {
+                        a[j * n + i] = a0[(i, j)];
+                    }
+                }
+                tridiagonalize(&mut a, n, &mut d, &mut e, &mut tau);
+            });
+            let mut mu = Vec::new();
+            let bis = best_of(10, || mu = largest_tridiagonal_eigenvalues(&d, &e, 10));
+            let inv = best_of(10, || {
+                tridiagonal_eigenvectors(&d, &e, &mu).unwrap();
+            });
+            eprintln!(
+                "stages n {n:4}: tridiagonalise {tri:.3} ms, bisection {bis:.3} ms, inverse iteration {inv:.3} ms"
             );
         }
         for elements in [14usize, 20, 38, 62] {
