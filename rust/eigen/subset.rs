@@ -145,11 +145,12 @@ pub fn lowest_dense_subset(
     // One step of subspace iteration with Rayleigh-Ritz on the pencil itself: Z = (K - sigma
     // M)^-1 M X, then the count x count pencil (Z^T K Z, Z^T M Z). The tridiagonal inverse
     // iteration leaves O(ulp ||C||) in every vector; near-zero (rigid-body) eigenvalues, whose
-    // Rayleigh quotients carry that error times ||K||, come out at 1e-13 of the first elastic
-    // one instead of round-off without this step (the free-shell rigid-mode requirement).
+    // Rayleigh quotients x^T K x carry the cancellation error of ||K||, sit 1e-12 below the
+    // first elastic eigenvalue instead of at round-off of the shifted problem (the free-shell
+    // rigid-mode requirement of 1e-6 in frequency).
     let mut z = Mat::<f64>::zeros(n, count);
     let mut scales = vec![0.0; count];
-    for j in 0..count {
+    for (j, scale) in scales.iter_mut().enumerate() {
         m.mul_vec(vectors.col_as_slice(j), &mut mx);
         chol.solve_in_place(&mut mx);
         // Unit M-norm columns keep the projected mass near the identity (the rigid columns
@@ -160,7 +161,7 @@ pub fn lowest_dense_subset(
             return Err(no_convergence(count));
         }
         let inv = 1.0 / norm2.sqrt();
-        scales[j] = inv;
+        *scale = inv;
         for (dst, v) in z.col_as_slice_mut(j).iter_mut().zip(&mx) {
             *dst = v * inv;
         }
