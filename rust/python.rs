@@ -422,30 +422,13 @@ fn shell_modes<'py>(
     equilibrium_conditions: Option<OverrideSpec>,
     cutbacks: usize,
 ) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
-    let nonlinear = match equilibrium {
-        "linear" => false,
-        "nonlinear" => true,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "equilibrium = {other:?} must be 'linear' or 'nonlinear'"
-            )))
-        }
-    };
+    let nonlinear = parse_equilibrium(equilibrium)?;
     let newton = NewtonOptions {
         increments,
         cutbacks,
         ..Default::default()
     };
-    let method = match solver {
-        "auto" => Method::Auto,
-        "dense" => Method::Dense,
-        "shift_invert" => Method::ShiftInvert,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "solver = {other:?} must be 'auto', 'dense' or 'shift_invert'"
-            )))
-        }
-    };
+    let method = parse_method(solver)?;
     let eigen_options = EigenOptions {
         method,
         ..Default::default()
@@ -613,15 +596,7 @@ fn shell_matrices<'py>(
     equilibrium_conditions: Option<OverrideSpec>,
 ) -> PyResult<MatricesOut<'py>> {
     let family = parse_family(family)?;
-    let nonlinear = match equilibrium {
-        "linear" => false,
-        "nonlinear" => true,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "equilibrium = {other:?} must be 'linear' or 'nonlinear'"
-            )))
-        }
-    };
+    let nonlinear = parse_equilibrium(equilibrium)?;
     let newton = NewtonOptions {
         increments,
         cutbacks,
@@ -674,6 +649,17 @@ type SweepModelSpec = (
     Option<OverrideSpec>,
 );
 
+/// "linear" or "nonlinear" equilibrium: is it nonlinear?
+fn parse_equilibrium(equilibrium: &str) -> PyResult<bool> {
+    match equilibrium {
+        "linear" => Ok(false),
+        "nonlinear" => Ok(true),
+        other => Err(PyValueError::new_err(format!(
+            "equilibrium = {other:?} must be 'linear' or 'nonlinear'"
+        ))),
+    }
+}
+
 fn parse_method(solver: &str) -> PyResult<Method> {
     match solver {
         "auto" => Ok(Method::Auto),
@@ -721,15 +707,7 @@ fn shell_sweep<'py>(
     increments: usize,
     cutbacks: usize,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let nonlinear = match equilibrium {
-        "linear" => false,
-        "nonlinear" => true,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "equilibrium = {other:?} must be 'linear' or 'nonlinear'"
-            )))
-        }
-    };
+    let nonlinear = parse_equilibrium(equilibrium)?;
     let opts = SweepOptions {
         k,
         threads,

@@ -225,11 +225,7 @@ def _cmd_ring(args: argparse.Namespace) -> int:
             "starts_at_best": fit.starts_at_best,
         }
     if args.json:
-        text = json.dumps(data, indent=2, allow_nan=True)
-        if args.json == "-":
-            print(text)
-        else:
-            Path(args.json).write_text(text + "\n", encoding="utf-8")
+        _write_json(data, args.json)
     if args.json != "-":
         _print_comparison(data, fit)
     if args.plot:
@@ -238,6 +234,15 @@ def _cmd_ring(args: argparse.Namespace) -> int:
         for path in ring_figures(params, args.plot, pretension=args.pretension):
             print(f"wrote {path}", file=sys.stderr if args.json == "-" else sys.stdout)
     return 0
+
+
+def _write_json(data: Any, target: str) -> None:
+    """JSON to stdout (``-``) or to a file."""
+    text = json.dumps(data, indent=2, allow_nan=True)
+    if target == "-":
+        print(text)
+    else:
+        Path(target).write_text(text + "\n", encoding="utf-8")
 
 
 class _Progress:
@@ -301,11 +306,7 @@ def _cmd_example(args: argparse.Namespace) -> int:
         },
     }
     if args.json:
-        text = json.dumps(data, indent=2, allow_nan=True)
-        if args.json == "-":
-            print(text)
-        else:
-            Path(args.json).write_text(text + "\n", encoding="utf-8")
+        _write_json(data, args.json)
     if args.json != "-":
         _print_comparison(ring, fit)
         _print_table2(t2, conv, eq, eqs)
@@ -407,11 +408,7 @@ def _cmd_solve(args: argparse.Namespace) -> int:
             "section": args.section,
             "modes": records,
         }
-        text = json.dumps(data, indent=2)
-        if args.json == "-":
-            print(text)
-        else:
-            Path(args.json).write_text(text + "\n", encoding="utf-8")
+        _write_json(data, args.json)
     if args.json != "-":
         print(
             f"{tire.name} ({tire.source}): {tire.pressure:.0f} Pa, {tire.speed:g} rad/s, "
