@@ -143,8 +143,17 @@ def test_equivalent_ring_reports_its_fit(tire):
     eq = pe.equivalent_ring(tire)
     fit = eq["fit"]
     assert fit.parameters.R == 0.311
-    assert np.isfinite(fit.rms_relative_residual)
     assert len(eq["measurements"]) == 18
+    # A ring on a foundation cannot follow the shell's sidewall-dominated tangential family:
+    # measured rms 20 %, max 52 %. Bounds a little above, so that a worse fit (or broken
+    # family picking feeding it) fails.
+    assert fit.rms_relative_residual < 0.25
+    assert fit.max_abs_relative_residual < 0.6
+    # Its radial branch follows the transverse family more closely than the total: at n = 4
+    # the fitted ring is within 10 % of the shell (measured -2.8 %).
+    radial = fit.parameters.spectrum(range(5)).branch_frequencies("radial")[1][4]
+    shell4 = next(m.frequency_hz for m in eq["measurements"] if m.n == 4 and m.branch == "radial")
+    assert radial == pytest.approx(shell4, rel=0.10)
 
 
 # --- bad input: every error names the field -------------------------------------------------

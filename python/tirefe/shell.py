@@ -373,21 +373,7 @@ class ShellModes:
 
     def to_records(self) -> list[dict[str, Any]]:
         """One dict per mode: n, family, mode, frequency_hz, dominant, mw, mv."""
-        out = []
-        for i, (n, fam) in enumerate(zip(self.harmonics, self.families)):
-            for j in range(self.frequencies_hz.shape[1]):
-                out.append(
-                    {
-                        "n": int(n),
-                        "family": str(fam),
-                        "mode": j,
-                        "frequency_hz": float(self.frequencies_hz[i, j]),
-                        "dominant": str(self.dominant[i, j]),
-                        "mw": int(self.mw[i, j]),
-                        "mv": int(self.mv[i, j]),
-                    }
-                )
-        return out
+        return mode_records(self)
 
     def to_dataframe(self) -> Any:
         """The modes as a ``pandas.DataFrame`` (needs pandas), one row per mode."""
@@ -396,6 +382,28 @@ class ShellModes:
         except ImportError as exc:  # pragma: no cover
             raise ImportError("to_dataframe() needs pandas: pip install pandas") from exc
         return pd.DataFrame.from_records(self.to_records())
+
+
+def mode_records(modes: Any, **extra: Any) -> list[dict[str, Any]]:
+    """One dict per mode (n, family, mode, frequency_hz, dominant, mw, mv, then ``extra``) of
+    any results with per-row ``harmonics``, ``families`` and per-mode ``frequencies_hz``,
+    ``dominant``, ``mw``, ``mv`` arrays (:class:`ShellModes`, :class:`tirefe.tire.TireModes`)."""
+    out = []
+    for i, (n, fam) in enumerate(zip(modes.harmonics, modes.families)):
+        for j in range(modes.frequencies_hz.shape[1]):
+            out.append(
+                {
+                    "n": int(n),
+                    "family": str(fam),
+                    "mode": j,
+                    "frequency_hz": float(modes.frequencies_hz[i, j]),
+                    "dominant": str(modes.dominant[i, j]),
+                    "mw": int(modes.mw[i, j]),
+                    "mv": int(modes.mv[i, j]),
+                    **extra,
+                }
+            )
+    return out
 
 
 def _node_index(key: Any, n_nodes: int) -> int:

@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from . import _validation as check
-from .shell import Arc, Constraint, Line, Ply, ShellModel, ShellModes, Wall
+from .shell import Arc, Constraint, Line, Ply, ShellModel, ShellModes, Wall, mode_records
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -757,7 +757,7 @@ class Tire:
             increments=increments,
         )
         return TireModes.from_shell(
-            res, self, section=section, symmetry=symmetry, wheel=wheel, keep_shapes=keep_shapes
+            res, model, section=section, symmetry=symmetry, wheel=wheel, keep_shapes=keep_shapes
         )
 
 
@@ -823,7 +823,7 @@ class TireModes:
     def from_shell(
         cls,
         res: ShellModes,
-        tire: Tire,
+        model: ShellModel,
         *,
         section: str,
         symmetry: str,
@@ -831,13 +831,9 @@ class TireModes:
         keep_shapes: bool = True,
     ) -> TireModes:
         assert res.shapes is not None
-        nz = len(res.element_zone)
-        n_plate = tire.wheel.elements
-        plate_segments = (
-            {0, int(res.element_zone.max())} if section == "full" else {int(res.element_zone.max())}
-        )
-        tire_el = [e for e in range(nz) if int(res.element_zone[e]) not in plate_segments]
-        del n_plate
+        # Segments as Tire.shell_model builds them: the wheel plates are the unloaded ones.
+        assert model.loaded_zones is not None
+        tire_el = [e for e, seg in enumerate(res.element_zone) if model.loaded_zones[int(seg)]]
         nodes = sorted({int(i) for e in tire_el for i in res.element_nodes[e]})
         # Kink partners sit at the same point; a smooth tire has none inside, the beads' are
         # on the plate side. Node weights for the energy shares: I0 r ds (trapezoid).
@@ -846,7 +842,7 @@ class TireModes:
         for e in tire_el:
             a, b = res.element_nodes[e]
             ds = abs(res.node_s[b] - res.node_s[a])
-            i0 = _zone_wall(tire, res, e, section).I0
+            i0 = model.walls[int(res.element_zone[e])].I0  # type: ignore[index]
             weights[a] += 0.5 * ds * i0 * res.node_r[a]
             weights[b] += 0.5 * ds * i0 * res.node_r[b]
         rows, k = res.frequencies_hz.shape
@@ -909,22 +905,7 @@ class TireModes:
 
     def to_records(self) -> list[dict[str, Any]]:
         """One dict per mode: n, family, mode, frequency_hz, dominant, mw, mv, wheel."""
-        out = []
-        for i, (n, fam) in enumerate(zip(self.harmonics, self.families)):
-            for j in range(self.frequencies_hz.shape[1]):
-                out.append(
-                    {
-                        "n": int(n),
-                        "family": str(fam),
-                        "mode": j,
-                        "frequency_hz": float(self.frequencies_hz[i, j]),
-                        "dominant": str(self.dominant[i, j]),
-                        "mw": int(self.mw[i, j]),
-                        "mv": int(self.mv[i, j]),
-                        "wheel": self.wheel,
-                    }
-                )
-        return out
+        return mode_records(self, wheel=self.wheel)
 
     def to_dataframe(self) -> Any:
         """The modes as a ``pandas.DataFrame`` (needs pandas)."""
@@ -933,18 +914,3 @@ class TireModes:
         except ImportError as exc:  # pragma: no cover
             raise ImportError("to_dataframe() needs pandas: pip install pandas") from exc
         return pd.DataFrame.from_records(self.to_records())
-
-
-def _zone_wall(tire: Tire, res: ShellModes, element: int, section: str) -> Wall:
-    """The wall of a tire element from its segment index (segments as built by shell_model)."""
-    seg = int(res.element_zone[element])
-    model_walls = _segment_walls(tire, section)
-    return model_walls[seg]
-
-
-def _segment_walls(tire: Tire, section: str) -> list[Wall]:
-    upper = [zone.wall for zone, pieces in tire.zone_pieces() for _ in pieces]
-    plate = tire.wheel.wall()
-    if section == "full":
-        return [plate, *reversed(upper), *upper, plate]
-    return [*upper, plate]
