@@ -385,174 +385,6 @@ struct HarmonicModes {
     half_bandwidth: usize,
 }
 
-/// shell_modes(segments, walls, mesh, bcs, constraints, harmonics, families, k, ...)
-///     -> (nodes, [dict per (harmonic, family)])
-///
-/// Builds the linear shell-of-revolution model and returns the lowest `k` modes of every
-/// (harmonic, family) pair. `nodes` is a dict of node s, r, z, psi and zone of each element.
-/// Families: "cos" (w, u ~ cos n theta; at n = 0 the meridional family) or "sin" (at n = 0 the
-/// torsional family). SI units.
-#[pyfunction]
-#[pyo3(signature = (segments, walls, mesh, bcs, constraints, harmonics, families, k,
-                    gauss_points=8, rotary_inertia=false, keep_shapes=true, solver="auto",
-                    pressure=0.0, omega=0.0, equilibrium="linear", increments=10,
-                    loaded_zones=None, harmonic_overrides=Vec::new(),
-                    equilibrium_conditions=None, cutbacks=8))]
-#[allow(clippy::too_many_arguments)]
-fn shell_modes<'py>(
-    py: Python<'py>,
-    segments: Vec<(String, Vec<f64>)>,
-    walls: Vec<WallParts>,
-    mesh: Vec<(usize, f64)>,
-    bcs: Vec<(usize, Vec<String>)>,
-    constraints: Vec<ConstraintSpec>,
-    harmonics: Vec<u32>,
-    families: Vec<String>,
-    k: usize,
-    gauss_points: usize,
-    rotary_inertia: bool,
-    keep_shapes: bool,
-    solver: &str,
-    pressure: f64,
-    omega: f64,
-    equilibrium: &str,
-    increments: usize,
-    loaded_zones: Option<Vec<bool>>,
-    harmonic_overrides: Vec<OverrideSpec>,
-    equilibrium_conditions: Option<OverrideSpec>,
-    cutbacks: usize,
-) -> PyResult<(Bound<'py, PyDict>, Vec<Bound<'py, PyDict>>)> {
-    let nonlinear = parse_equilibrium(equilibrium)?;
-    let newton = NewtonOptions {
-        increments,
-        cutbacks,
-        ..Default::default()
-    };
-    let method = parse_method(solver)?;
-    let eigen_options = EigenOptions {
-        method,
-        ..Default::default()
-    };
-    if harmonics.len() != families.len() {
-        return Err(PyValueError::new_err(format!(
-            "harmonics and families differ in length ({} and {})",
-            harmonics.len(),
-            families.len()
-        )));
-    }
-    let fams = families
-        .iter()
-        .map(|f| parse_family(f))
-        .collect::<PyResult<Vec<_>>>()?;
-    let spec = ShellSpec {
-        segments,
-        walls,
-        mesh,
-        bcs,
-        constraints,
-        gauss_points,
-        rotary_inertia,
-        loaded_zones,
-        overrides: harmonic_overrides,
-        equilibrium: equilibrium_conditions,
-    };
-    let (model, prestress, history, results) = detached(py, "shell_modes", move || {
-        let model = spec.build()?;
-        // The prestressed state is solved once and reused for every harmonic.
-        let loaded = pressure != 0.0 || omega != 0.0 || !pressure.is_finite();
-        let (prestress, history) = match (loaded, nonlinear) {
-            (false, _) => (None, Vec::new()),
-            (true, false) => (Some(model.prestress(pressure, omega)?), Vec::new()),
-            (true, true) => {
-                let eq = model.nonlinear_static(pressure, omega, &newton)?;
-                (Some(eq.prestress), eq.history)
-            }
-        };
-        let mut out = Vec::with_capacity(harmonics.len());
-        for (&n, &family) in harmonics.iter().zip(&fams) {
-            let m = match &prestress {
-                Some(p) if nonlinear => model.modes_deformed(n, family, k, p, &eigen_options)?,
-                Some(p) => model.modes_prestressed(n, family, k, p, &eigen_options)?,
-                None => model.modes_with(n, family, k, &eigen_options)?,
-            };
-            out.push(HarmonicModes {
-                n,
-                family: if family == Family::Cosine {
-                    "cos"
-                } else {
-                    "sin"
-                },
-                dominant: m
-                    .labels
-                    .iter()
-                    .map(|l| match l.dominant {
-                        Component::W => "w",
-                        Component::U => "u",
-                        Component::V => "v",
-                    })
-                    .collect(),
-                shares: m.labels.iter().map(|l| l.shares).collect(),
-                half_waves_w: m.labels.iter().map(|l| l.half_waves_w).collect(),
-                half_waves_v: m.labels.iter().map(|l| l.half_waves_v).collect(),
-                eigenvalues: m.eigenvalues,
-                frequencies_hz: m.frequencies_hz,
-                shapes: keep_shapes.then_some(m.shapes),
-                n_reduced: m.n_reduced,
-                half_bandwidth: m.half_bandwidth,
-            });
-        }
-        Ok((model, prestress, history, out))
-    })?;
-    let nodes = nodes_dict(py, &model.meridian, &model.mesh)?;
-    if let Some(p) = prestress {
-        nodes.set_item(
-            "static_displacement",
-            PyArray1::from_vec(py, p.displacement),
-        )?;
-        let ns: Vec<f64> = p.resultants.iter().map(|r| r.n_s).collect();
-        let nt: Vec<f64> = p.resultants.iter().map(|r| r.n_th).collect();
-        nodes.set_item("gauss_points", p.gauss_points)?;
-        nodes.set_item("n_s", PyArray1::from_vec(py, ns))?;
-        nodes.set_item("n_theta", PyArray1::from_vec(py, nt))?;
-        let ms: Vec<f64> = p.resultants.iter().map(|r| r.m_s).collect();
-        let mt: Vec<f64> = p.resultants.iter().map(|r| r.m_th).collect();
-        nodes.set_item("m_s", PyArray1::from_vec(py, ms))?;
-        nodes.set_item("m_theta", PyArray1::from_vec(py, mt))?;
-    }
-    if !history.is_empty() {
-        let rows: Vec<(f64, usize, Vec<f64>)> = history
-            .into_iter()
-            .map(|h| {
-                let scale = if h.load_norm > 0.0 { h.load_norm } else { 1.0 };
-                let rel = h.residuals.iter().map(|r| r / scale).collect();
-                (h.load_factor, h.iterations, rel)
-            })
-            .collect();
-        nodes.set_item("history", rows)?;
-    }
-    let mut dicts = Vec::with_capacity(results.len());
-    for r in results {
-        let d = PyDict::new(py);
-        d.set_item("n", r.n)?;
-        d.set_item("family", r.family)?;
-        d.set_item("eigenvalues", PyArray1::from_vec(py, r.eigenvalues))?;
-        d.set_item("frequencies_hz", PyArray1::from_vec(py, r.frequencies_hz))?;
-        match r.shapes {
-            Some(shapes) => d.set_item("shapes", PyArray2::from_vec2(py, &shapes)?)?,
-            None => d.set_item("shapes", py.None())?,
-        }
-        d.set_item("dominant", r.dominant)?;
-        let shares: Vec<Vec<f64>> = r.shares.iter().map(|s| s.to_vec()).collect();
-        d.set_item("shares", PyArray2::from_vec2(py, &shares)?)?;
-        d.set_item("half_waves_w", r.half_waves_w)?;
-        d.set_item("half_waves_v", r.half_waves_v)?;
-        d.set_item("n_reduced", r.n_reduced)?;
-        d.set_item("half_bandwidth", r.half_bandwidth)?;
-        dicts.push(d);
-    }
-    Ok((nodes, dicts))
-}
-
 /// Reduced K and M as NumPy arrays and the full dof index of each row.
 type MatricesOut<'py> = (
     Bound<'py, PyArray2<f64>>,
@@ -560,82 +392,253 @@ type MatricesOut<'py> = (
     Vec<usize>,
 );
 
-/// shell_matrices(segments, walls, mesh, bcs, constraints, n, family, ...)
-///     -> (K, M, free_dofs)
+/// CompiledShell(segments, walls, mesh, bcs, constraints, gauss_points=8,
+///     rotary_inertia=False, loaded_zones=None, harmonic_overrides=[], equilibrium_conditions=None)
 ///
-/// The stiffness and mass matrices of one harmonic after the boundary conditions, axis
-/// regularity, kink ties and constraints (the matrices the eigen-solve sees), dense, SI units,
-/// with the full dof index of each reduced dof (slave dof are folded into their masters).
-/// With `pressure` or `omega`, K is the stiffness about the prestressed state that
-/// `shell_modes` uses for the same `equilibrium` ("linear": K + K_sigma + K_p + K_Omega;
-/// "nonlinear": about the deformed state).
-#[pyfunction]
-#[pyo3(signature = (segments, walls, mesh, bcs, constraints, n, family, gauss_points=8,
-                    rotary_inertia=false, harmonic_overrides=Vec::new(), pressure=0.0,
-                    omega=0.0, equilibrium="linear", increments=10, cutbacks=8,
-                    loaded_zones=None, equilibrium_conditions=None))]
-#[allow(clippy::too_many_arguments)]
-fn shell_matrices<'py>(
-    py: Python<'py>,
-    segments: Vec<(String, Vec<f64>)>,
-    walls: Vec<WallParts>,
-    mesh: Vec<(usize, f64)>,
-    bcs: Vec<(usize, Vec<String>)>,
-    constraints: Vec<ConstraintSpec>,
-    n: u32,
-    family: &str,
-    gauss_points: usize,
-    rotary_inertia: bool,
-    harmonic_overrides: Vec<OverrideSpec>,
-    pressure: f64,
-    omega: f64,
-    equilibrium: &str,
-    increments: usize,
-    cutbacks: usize,
-    loaded_zones: Option<Vec<bool>>,
-    equilibrium_conditions: Option<OverrideSpec>,
-) -> PyResult<MatricesOut<'py>> {
-    let family = parse_family(family)?;
-    let nonlinear = parse_equilibrium(equilibrium)?;
-    let newton = NewtonOptions {
-        increments,
-        cutbacks,
-        ..Default::default()
-    };
-    let spec = ShellSpec {
-        segments,
-        walls,
-        mesh,
-        bcs,
-        constraints,
-        gauss_points,
-        rotary_inertia,
-        loaded_zones,
-        overrides: harmonic_overrides,
-        equilibrium: equilibrium_conditions,
-    };
-    let (k, m, free) = detached(py, "shell_matrices", move || {
-        let model = spec.build()?;
-        let h = Harmonic { n, family };
-        let loaded = pressure != 0.0 || omega != 0.0 || !pressure.is_finite();
-        let (k, m, red) = match (loaded, nonlinear) {
-            (false, _) => model.reduced_matrices(h)?,
-            (true, false) => {
-                let p = model.prestress(pressure, omega)?;
-                model.prestressed_matrices(h, &p, Default::default())?
-            }
-            (true, true) => {
-                let eq = model.nonlinear_static(pressure, omega, &newton)?;
-                model.deformed_matrices(h, &eq.prestress)?
-            }
-        };
-        Ok((k, m, red.free_dofs().to_vec()))
-    })?;
-    Ok((mat_to_numpy(py, &k)?, mat_to_numpy(py, &m)?, free))
+/// A built shell-of-revolution model (meridian, walls, mesh, conditions), kept between solves so
+/// that repeated calls (one harmonic at a time, a loop over pressures) pay for the validation and
+/// the mesh once. Immutable; safe to share between threads. SI units.
+#[pyclass(frozen, module = "tirefe._core")]
+struct CompiledShell {
+    model: ShellModel,
 }
 
-/// One model of [`shell_sweep`]: the arguments of `shell_modes` before `harmonics`, then
-/// gauss_points, rotary_inertia, loaded_zones, harmonic_overrides, equilibrium_conditions.
+#[pymethods]
+impl CompiledShell {
+    #[new]
+    #[pyo3(signature = (segments, walls, mesh, bcs, constraints, gauss_points=8,
+                        rotary_inertia=false, loaded_zones=None, harmonic_overrides=Vec::new(),
+                        equilibrium_conditions=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        segments: Vec<(String, Vec<f64>)>,
+        walls: Vec<WallParts>,
+        mesh: Vec<(usize, f64)>,
+        bcs: Vec<(usize, Vec<String>)>,
+        constraints: Vec<ConstraintSpec>,
+        gauss_points: usize,
+        rotary_inertia: bool,
+        loaded_zones: Option<Vec<bool>>,
+        harmonic_overrides: Vec<OverrideSpec>,
+        equilibrium_conditions: Option<OverrideSpec>,
+    ) -> PyResult<Self> {
+        let spec = ShellSpec {
+            segments,
+            walls,
+            mesh,
+            bcs,
+            constraints,
+            gauss_points,
+            rotary_inertia,
+            loaded_zones,
+            overrides: harmonic_overrides,
+            equilibrium: equilibrium_conditions,
+        };
+        let model = detached(py, "CompiledShell", move || spec.build())?;
+        Ok(Self { model })
+    }
+
+    /// nodes() -> dict of node s, r, z, psi, element_zone, element_nodes, kinks.
+    fn nodes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        nodes_dict(py, &self.model.meridian, &self.model.mesh)
+    }
+
+    /// modes(harmonics, families, k, keep_shapes=True, solver="auto", pressure=0.0, omega=0.0,
+    ///       equilibrium="linear", increments=10, cutbacks=8) -> (state, [dict per row])
+    ///
+    /// The lowest `k` modes of every (harmonic, family) pair. Families: "cos" (w, u ~ cos n
+    /// theta; at n = 0 the meridional family) or "sin" (at n = 0 the torsional family). With a
+    /// load, the n = 0 prestressed state is solved once and reused for every row; `state` is
+    /// then a dict (static displacement, resultants per Gauss point, Newton history), else None.
+    #[pyo3(signature = (harmonics, families, k, keep_shapes=true, solver="auto", pressure=0.0,
+                        omega=0.0, equilibrium="linear", increments=10, cutbacks=8))]
+    #[allow(clippy::too_many_arguments)]
+    fn modes<'py>(
+        &self,
+        py: Python<'py>,
+        harmonics: Vec<u32>,
+        families: Vec<String>,
+        k: usize,
+        keep_shapes: bool,
+        solver: &str,
+        pressure: f64,
+        omega: f64,
+        equilibrium: &str,
+        increments: usize,
+        cutbacks: usize,
+    ) -> PyResult<(Option<Bound<'py, PyDict>>, Vec<Bound<'py, PyDict>>)> {
+        let nonlinear = parse_equilibrium(equilibrium)?;
+        let newton = NewtonOptions {
+            increments,
+            cutbacks,
+            ..Default::default()
+        };
+        let eigen_options = EigenOptions {
+            method: parse_method(solver)?,
+            ..Default::default()
+        };
+        if harmonics.len() != families.len() {
+            return Err(PyValueError::new_err(format!(
+                "harmonics and families differ in length ({} and {})",
+                harmonics.len(),
+                families.len()
+            )));
+        }
+        let fams = families
+            .iter()
+            .map(|f| parse_family(f))
+            .collect::<PyResult<Vec<_>>>()?;
+        let model = &self.model;
+        let (prestress, history, results) = detached(py, "CompiledShell.modes", move || {
+            // The prestressed state is solved once and reused for every harmonic.
+            let loaded = pressure != 0.0 || omega != 0.0 || !pressure.is_finite();
+            let (prestress, history) = match (loaded, nonlinear) {
+                (false, _) => (None, Vec::new()),
+                (true, false) => (Some(model.prestress(pressure, omega)?), Vec::new()),
+                (true, true) => {
+                    let eq = model.nonlinear_static(pressure, omega, &newton)?;
+                    (Some(eq.prestress), eq.history)
+                }
+            };
+            let mut out = Vec::with_capacity(harmonics.len());
+            for (&n, &family) in harmonics.iter().zip(&fams) {
+                let m = match &prestress {
+                    Some(p) if nonlinear => {
+                        model.modes_deformed(n, family, k, p, &eigen_options)?
+                    }
+                    Some(p) => model.modes_prestressed(n, family, k, p, &eigen_options)?,
+                    None => model.modes_with(n, family, k, &eigen_options)?,
+                };
+                out.push(HarmonicModes {
+                    n,
+                    family: if family == Family::Cosine {
+                        "cos"
+                    } else {
+                        "sin"
+                    },
+                    dominant: m
+                        .labels
+                        .iter()
+                        .map(|l| match l.dominant {
+                            Component::W => "w",
+                            Component::U => "u",
+                            Component::V => "v",
+                        })
+                        .collect(),
+                    shares: m.labels.iter().map(|l| l.shares).collect(),
+                    half_waves_w: m.labels.iter().map(|l| l.half_waves_w).collect(),
+                    half_waves_v: m.labels.iter().map(|l| l.half_waves_v).collect(),
+                    eigenvalues: m.eigenvalues,
+                    frequencies_hz: m.frequencies_hz,
+                    shapes: keep_shapes.then_some(m.shapes),
+                    n_reduced: m.n_reduced,
+                    half_bandwidth: m.half_bandwidth,
+                });
+            }
+            Ok((prestress, history, out))
+        })?;
+        let state = match prestress {
+            None => None,
+            Some(p) => {
+                let d = PyDict::new(py);
+                d.set_item(
+                    "static_displacement",
+                    PyArray1::from_vec(py, p.displacement),
+                )?;
+                let column = |f: fn(&crate::shell::StressResultants) -> f64| -> Vec<f64> {
+                    p.resultants.iter().map(f).collect()
+                };
+                d.set_item("gauss_points", p.gauss_points)?;
+                d.set_item("n_s", PyArray1::from_vec(py, column(|r| r.n_s)))?;
+                d.set_item("n_theta", PyArray1::from_vec(py, column(|r| r.n_th)))?;
+                d.set_item("m_s", PyArray1::from_vec(py, column(|r| r.m_s)))?;
+                d.set_item("m_theta", PyArray1::from_vec(py, column(|r| r.m_th)))?;
+                let rows: Vec<(f64, usize, Vec<f64>)> = history
+                    .into_iter()
+                    .map(|h| {
+                        let scale = if h.load_norm > 0.0 { h.load_norm } else { 1.0 };
+                        let rel = h.residuals.iter().map(|r| r / scale).collect();
+                        (h.load_factor, h.iterations, rel)
+                    })
+                    .collect();
+                d.set_item("history", rows)?;
+                Some(d)
+            }
+        };
+        let mut dicts = Vec::with_capacity(results.len());
+        for r in results {
+            let d = PyDict::new(py);
+            d.set_item("n", r.n)?;
+            d.set_item("family", r.family)?;
+            d.set_item("eigenvalues", PyArray1::from_vec(py, r.eigenvalues))?;
+            d.set_item("frequencies_hz", PyArray1::from_vec(py, r.frequencies_hz))?;
+            match r.shapes {
+                Some(shapes) => d.set_item("shapes", PyArray2::from_vec2(py, &shapes)?)?,
+                None => d.set_item("shapes", py.None())?,
+            }
+            d.set_item("dominant", r.dominant)?;
+            let shares: Vec<Vec<f64>> = r.shares.iter().map(|s| s.to_vec()).collect();
+            d.set_item("shares", PyArray2::from_vec2(py, &shares)?)?;
+            d.set_item("half_waves_w", r.half_waves_w)?;
+            d.set_item("half_waves_v", r.half_waves_v)?;
+            d.set_item("n_reduced", r.n_reduced)?;
+            d.set_item("half_bandwidth", r.half_bandwidth)?;
+            dicts.push(d);
+        }
+        Ok((state, dicts))
+    }
+
+    /// matrices(n, family, pressure=0.0, omega=0.0, equilibrium="linear", increments=10,
+    ///          cutbacks=8) -> (K, M, free)
+    ///
+    /// The reduced K and M of harmonic `n` as the eigen-solve sees them (dense) and the full dof
+    /// index of each row; with a load, K is the stiffness about the prestressed state.
+    #[pyo3(signature = (n, family, pressure=0.0, omega=0.0, equilibrium="linear",
+                        increments=10, cutbacks=8))]
+    #[allow(clippy::too_many_arguments)]
+    fn matrices<'py>(
+        &self,
+        py: Python<'py>,
+        n: u32,
+        family: &str,
+        pressure: f64,
+        omega: f64,
+        equilibrium: &str,
+        increments: usize,
+        cutbacks: usize,
+    ) -> PyResult<MatricesOut<'py>> {
+        let family = parse_family(family)?;
+        let nonlinear = parse_equilibrium(equilibrium)?;
+        let newton = NewtonOptions {
+            increments,
+            cutbacks,
+            ..Default::default()
+        };
+        let model = &self.model;
+        let (k, m, free) = detached(py, "CompiledShell.matrices", move || {
+            let h = Harmonic { n, family };
+            let loaded = pressure != 0.0 || omega != 0.0 || !pressure.is_finite();
+            let (k, m, red) = match (loaded, nonlinear) {
+                (false, _) => model.reduced_matrices(h)?,
+                (true, false) => {
+                    let p = model.prestress(pressure, omega)?;
+                    model.prestressed_matrices(h, &p, Default::default())?
+                }
+                (true, true) => {
+                    let eq = model.nonlinear_static(pressure, omega, &newton)?;
+                    model.deformed_matrices(h, &eq.prestress)?
+                }
+            };
+            Ok((k, m, red.free_dofs().to_vec()))
+        })?;
+        Ok((mat_to_numpy(py, &k)?, mat_to_numpy(py, &m)?, free))
+    }
+}
+
+/// One model of [`shell_sweep`]: the arguments of [`CompiledShell`]'s constructor:
+/// segments, walls, mesh, bcs, constraints, gauss_points, rotary_inertia, loaded_zones,
+/// harmonic_overrides, equilibrium_conditions.
 type SweepModelSpec = (
     Vec<(String, Vec<f64>)>,
     Vec<WallParts>,
@@ -677,7 +680,7 @@ fn parse_method(solver: &str) -> PyResult<Method> {
 /// The lowest `k` modes of every (model, load case, row) at once ([`crate::shell::sweep`]).
 /// `models`: a list of model specs, each the tuple (segments, walls, mesh, bcs, constraints,
 /// gauss_points, rotary_inertia, loaded_zones, harmonic_overrides, equilibrium_conditions)
-/// (the `shell_modes`
+/// (the `CompiledShell`
 /// arguments of the same names); `cases`: a list of (pressure Pa, omega rad/s); `tasks`: a list
 /// of (n, "cos" | "sin") rows. For every (model, case) the n = 0 equilibrium (linear or
 /// nonlinear, none when pressure = omega = 0) is solved once, then every row; both stages run
@@ -811,9 +814,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(generalized_eigh, m)?)?;
     m.add_function(wrap_pyfunction!(laminate, m)?)?;
     m.add_function(wrap_pyfunction!(check_wall, m)?)?;
-    m.add_function(wrap_pyfunction!(shell_modes, m)?)?;
+    m.add_class::<CompiledShell>()?;
     m.add_function(wrap_pyfunction!(shell_mesh, m)?)?;
-    m.add_function(wrap_pyfunction!(shell_matrices, m)?)?;
     m.add_function(wrap_pyfunction!(shell_sweep, m)?)?;
     Ok(())
 }

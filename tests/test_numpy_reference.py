@@ -1,10 +1,14 @@
 """tirefe's shell matrices and frequencies against the independent NumPy element in
-``benches/numpy_shell.py`` (same discretisation, written from the theory docs), plus two checks
-of that element against theory: strain-free rigid-body motions at n = 1 and the exact
-shear-diaphragm cylinder (Rayleigh-Ritz with the exact eigenfunctions)."""
+``benches/numpy_shell.py`` (same discretisation, written from the theory docs): single pieces,
+the reference tire's half and full sections (multi-piece meridian, zones, split joints, the
+bead kink, the reduction) and variants (per-harmonic conditions, rotary inertia, graded
+meshes, axis regularity, user constraints); plus two checks of that element against theory:
+strain-free rigid-body motions at n = 1 and the exact shear-diaphragm cylinder (Rayleigh-Ritz
+with the exact eigenfunctions)."""
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -12,7 +16,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from tirefe.shell import Arc, Line, Ply, ShellModel, Wall
+from tirefe.shell import Arc, Constraint, Line, Ply, ShellModel, Wall
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "benches"))
 import numpy_shell as ns
@@ -154,3 +158,112 @@ def test_shear_diaphragm_cylinder_closed_form(wall: Wall, n: int) -> None:
     # tirefe to the NumPy element within 7e-11.
     assert abs(fe / exact - 1.0) < 1e-7
     assert abs(ref / fe - 1.0) < 1e-9
+
+
+# --- whole models: the reference tire and the features it and other models use -----------
+
+
+def _tire_model(section: str = "half", **kw: str) -> ShellModel:
+    from tirefe.data import load_tire
+
+    return load_tire("P185/80R13").shell_model(section=section, **kw)
+
+
+def _lowest(k: np.ndarray, m: np.ndarray, count: int = 10) -> np.ndarray:
+    """The lowest eigenvalues of K x = lam M x through the inverse pencil M x = mu K x (K is
+    positive definite here): LAPACK then resolves them to round-off relative to themselves,
+    whereas eigh(K, M) resolves them only relative to the largest (thin-shell membrane
+    eigenvalues are ~1e10 higher): measured 2e-11 to 6e-10 off tirefe on the tire sections."""
+    size = k.shape[0]
+    mu = scipy.linalg.eigh(m, k, eigvals_only=True, subset_by_index=[size - count, size - 1])
+    return np.sort(1.0 / mu)
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 4])
+@pytest.mark.parametrize("section", ["half", "full"])
+def test_reference_tire_matches_tirefe(section: str, n: int) -> None:
+    # Half section: crown to hub, 5 tire zones on 5 arcs (3, 1, 1, 3, 2 elements) and the
+    # wheel plate; 4 smooth split joints (a change of 1/R1 or of wall) and the kink at the bead.
+    model = _tire_model(section)
+    nm = ns.Model.from_shell_model(model)
+    nodes = model.nodes
+    np.testing.assert_allclose(nm.node_s, nodes["s"], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(nm.node_r, nodes["r"], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(nm.node_z, nodes["z"], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(nm.node_cos, np.cos(nodes["psi"]), rtol=0, atol=1e-14)
+    np.testing.assert_allclose(nm.node_sin, np.sin(nodes["psi"]), rtol=0, atol=1e-14)
+    assert [(a, b) for a, b, _ in nm.kinks] == [(a, b) for a, b, _ in nodes["kinks"]]
+    np.testing.assert_allclose(
+        [d for *_, d in nm.kinks], [d for *_, d in nodes["kinks"]], rtol=0, atol=1e-14
+    )
+    assert len(nm.kinks) == (5 if section == "half" else 10)  # the crown node is shared
+
+    kt, mt, dofs = model.matrices(n)
+    k, m, free = nm.matrices(n)
+    np.testing.assert_array_equal(free, dofs)  # same reduction: slaves and fixed dof removed
+    # Measured: up to 9e-16 (K and M), i.e. round-off.
+    assert _rel(k, kt) < 1e-12
+    assert _rel(m, mt) < 1e-12
+    ref = model.modes(n, k=10, family="cos").eigenvalues[0]
+    # Measured: up to 6e-12 (full section, n = 0).
+    assert np.max(np.abs(_lowest(k, m) / ref - 1.0)) < 1e-10
+
+
+def _variants() -> dict[str, ShellModel]:
+    half = _tire_model("half")
+    steel = Wall.isotropic(E=2e11, nu=0.3, h=0.01, rho=7800.0)
+    return {
+        # Per-harmonic boundary conditions and constraints (n = 0 and n = 1 hub ties).
+        "tire-full-movable-rotating": _tire_model("full", wheel="movable_rotating"),
+        "tire-half-antisymmetric": _tire_model("half", symmetry="antisymmetric"),
+        "tire-half-rotary-inertia": dataclasses.replace(half, rotary_inertia=True),
+        "tire-half-graded": dataclasses.replace(
+            half, elements=[(3, 2.0), 2, 1, (4, 0.5), 2, (3, 3.0)]
+        ),
+        "tire-half-element-size": dataclasses.replace(half, element_size=0.02),
+        # A cap from the pole (axis regularity) and a "hat": plate from the axis, 90 degree kink,
+        # cylinder, a smooth arc, with a user constraint across a kink.
+        "cap": ShellModel(
+            [Arc((0.0, 1.0), (np.sin(1.0), np.cos(1.0)), centre=(0.0, 0.0), ccw=False)],
+            steel,
+            elements=8,
+            bcs={"end": "fixed"},
+        ),
+        "hat-constraint": ShellModel(
+            [
+                Line((0.0, 0.0), (1.0, 0.0)),
+                Line((1.0, 0.0), (1.0, 1.0)),
+                Arc((1.0, 1.0), (1.5, 1.5), centre=(1.5, 1.0), ccw=False),
+            ],
+            [steel, CROSS, CROSS],
+            elements=[3, 4, 2],
+            bcs={"end": "fixed"},
+            constraints=[Constraint((2, "du"), ((1, "du", 0.5), (3, "w", 0.1)))],
+        ),
+    }
+
+
+VARIANTS = _variants()
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 4])
+@pytest.mark.parametrize("case", sorted(VARIANTS))
+def test_model_variants_match_tirefe(case: str, n: int) -> None:
+    model = VARIANTS[case]
+    kt, mt, dofs = model.matrices(n)
+    k, m, free = ns.Model.from_shell_model(model).matrices(n)
+    np.testing.assert_array_equal(free, dofs)
+    # Measured: up to 1.4e-15 (K) and 1.2e-15 (M).
+    assert _rel(k, kt) < 1e-12
+    assert _rel(m, mt) < 1e-12
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_model_path_equals_single_piece_path(case: str) -> None:
+    seg, wall = CASES[case]
+    model = ShellModel([seg], wall, elements=ELEMENTS, bcs={"start": "fixed", "end": "fixed"})
+    k, m, free = ns.Model.from_shell_model(model).matrices(4)
+    k1, m1, free1 = ns.reduced(ns.Geometry.from_segment(seg), wall, ELEMENTS, 4)
+    np.testing.assert_array_equal(free, free1)
+    assert _rel(k, k1) < 1e-14
+    assert _rel(m, m1) < 1e-14

@@ -597,6 +597,36 @@ class ShellModel:
             for n in sorted(set(by_n_bcs) | set(by_n_cons))
         ]
 
+    def _compiled(self) -> Any:
+        """The model built in the core (validated, meshed), made on the first solve and kept:
+        repeated solves of one model pay for the build once."""
+        compiled = self.__dict__.get("_compiled_core")
+        if compiled is None:
+            compiled = _core.CompiledShell(
+                *self._core_spec(),
+                gauss_points=self.gauss_points,
+                rotary_inertia=self.rotary_inertia,
+                loaded_zones=None if self.loaded_zones is None else list(self.loaded_zones),
+                harmonic_overrides=self._override_spec(),
+                equilibrium_conditions=self._equilibrium_spec(),
+            )
+            nodes = compiled.nodes()
+            nodes["element_zone"] = np.array(nodes["element_zone"])
+            nodes["element_nodes"] = np.array(nodes["element_nodes"]).reshape(-1, 2)
+            for v in nodes.values():
+                if isinstance(v, np.ndarray):
+                    v.flags.writeable = False  # shared by every result of this model
+            object.__setattr__(self, "_solved_nodes", nodes)
+            object.__setattr__(self, "_compiled_core", compiled)
+        return compiled
+
+    def __getstate__(self) -> dict[str, Any]:
+        # The compiled core model is a cache (and not picklable): rebuilt on the next solve.
+        state = dict(self.__dict__)
+        state.pop("_compiled_core", None)
+        state.pop("_solved_nodes", None)
+        return state
+
     def _core_spec(self) -> tuple[Any, ...]:
         return (
             [s._spec() for s in self.segments],
@@ -626,20 +656,14 @@ class ShellModel:
         n = check.harmonic("n", n)
         check.choice("family", family, ("cos", "sin"))
         check.choice("equilibrium", equilibrium, ("linear", "nonlinear"))
-        k, m, free = _core.shell_matrices(
-            *self._core_spec(),
+        k, m, free = self._compiled().matrices(
             n,
             family,
-            gauss_points=self.gauss_points,
-            rotary_inertia=self.rotary_inertia,
-            harmonic_overrides=self._override_spec(),
             pressure=check.finite("pressure", pressure),
             omega=check.finite("omega", omega),
             equilibrium=equilibrium,
             increments=check.count("increments", increments),
             cutbacks=check.count("cutbacks", cutbacks, minimum=0),
-            loaded_zones=None if self.loaded_zones is None else list(self.loaded_zones),
-            equilibrium_conditions=self._equilibrium_spec(),
         )
         return k, m, np.array(free)
 
@@ -699,27 +723,24 @@ class ShellModel:
                 rows += [(nn, "cos"), (nn, "sin")]
             else:
                 rows.append((nn, "cos"))
-        nodes, out = _core.shell_modes(
-            *self._core_spec(),
+        compiled = self._compiled()
+        state, out = compiled.modes(
             [r[0] for r in rows],
             [r[1] for r in rows],
             k,
-            gauss_points=self.gauss_points,
-            rotary_inertia=self.rotary_inertia,
             keep_shapes=keep_shapes,
             solver=solver,
             pressure=check.finite("pressure", pressure),
             omega=check.finite("omega", omega),
             equilibrium=equilibrium,
             increments=increments,
-            loaded_zones=None if self.loaded_zones is None else list(self.loaded_zones),
-            harmonic_overrides=self._override_spec(),
-            equilibrium_conditions=self._equilibrium_spec(),
             cutbacks=check.count("cutbacks", cutbacks, minimum=0),
         )
+        nodes = self._solved_nodes  # type: ignore[attr-defined]
+        state = {} if state is None else state
         nn = len(nodes["s"])
         per_gauss = {
-            key: nodes[key].reshape(-1, nodes["gauss_points"]) if key in nodes else None
+            key: state[key].reshape(-1, state["gauss_points"]) if key in state else None
             for key in ("n_s", "n_theta", "m_s", "m_theta")
         }
         shapes = np.stack([d["shapes"].reshape(k, nn, 6) for d in out]) if keep_shapes else None
@@ -737,16 +758,16 @@ class ShellModel:
             node_r=nodes["r"],
             node_z=nodes["z"],
             node_psi=nodes["psi"],
-            element_zone=np.array(nodes["element_zone"]),
-            element_nodes=np.array(nodes["element_nodes"]).reshape(-1, 2),
+            element_zone=nodes["element_zone"],
+            element_nodes=nodes["element_nodes"],
             pressure=float(pressure),
             omega=float(omega),
             static_displacement=(
-                nodes["static_displacement"].reshape(nn, 6)
-                if "static_displacement" in nodes
+                state["static_displacement"].reshape(nn, 6)
+                if "static_displacement" in state
                 else None
             ),
             equilibrium=equilibrium,
-            history=tuple((float(a), int(b), tuple(c)) for a, b, c in nodes.get("history", [])),
+            history=tuple((float(a), int(b), tuple(c)) for a, b, c in state.get("history", [])),
             **per_gauss,
         )

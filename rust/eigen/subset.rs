@@ -30,8 +30,8 @@ use crate::error::CoreError;
 /// times ||T||_1 (LAPACK `dstein`'s ORTOL).
 const CLUSTER_TOLERANCE: f64 = 1e-3;
 /// Inverse-iteration steps per eigenvector (the eigenvalue is accurate to a few ulp, so one
-/// step from a random start already converges; the further steps re-orthogonalise).
-const INVERSE_ITERATIONS: usize = 3;
+/// step from a random start already converges; the second re-orthogonalises).
+const INVERSE_ITERATIONS: usize = 2;
 /// Bisection rounds cap (each halves every bracket; 4 ulp is reached in well under 200).
 const MAX_BISECTION_ROUNDS: usize = 300;
 
@@ -115,87 +115,34 @@ pub fn lowest_dense_subset(
         }
     }
     drop(rows_t);
-    let mut col = vec![0.0; n];
+    let (mu, y) = largest_symmetric_eigenvectors(&mut a, n, count)?;
 
-    let y = largest_symmetric_eigenvectors(&mut a, n, count)?;
-
+    // lambda = sigma + 1 / mu: mu comes from the bisection to a few ulp and, being among the
+    // largest of C, carries no cancellation, so every lambda (a rigid-body 0 included) is
+    // accurate to round-off of |lambda - sigma|. A Rayleigh quotient x^T K x would instead carry
+    // the round-off of ||K|| (rigid modes 1e-12 of the first elastic eigenvalue away from 0).
     let mut values: Vec<f64> = Vec::with_capacity(count);
     let mut vectors = Mat::<f64>::zeros(n, count);
-    let mut kx = vec![0.0; n];
     let mut mx = vec![0.0; n];
     // y is ordered by descending mu: ascending lambda.
     for j in 0..count {
+        if !(mu[j] > 0.0 && mu[j].is_finite()) {
+            return Err(no_convergence(count));
+        }
+        values.push(shift + 1.0 / mu[j]);
+        let col = vectors.col_as_slice_mut(j);
         col.copy_from_slice(&y[j * n..(j + 1) * n]);
-        chol.solve_upper_in_place(&mut col);
-        m.mul_vec(&col, &mut mx);
+        chol.solve_upper_in_place(col);
+        // x^T M x = mu y^T y in exact arithmetic; normalised with the computed product.
+        m.mul_vec(col, &mut mx);
         let xmx: f64 = col.iter().zip(&mx).map(|(a, b)| a * b).sum();
         if !(xmx.is_finite() && xmx > 0.0) {
             return Err(no_convergence(count));
         }
         let scale = 1.0 / xmx.sqrt();
         col.iter_mut().for_each(|v| *v *= scale);
-        k.mul_vec(&col, &mut kx);
-        let lambda: f64 = col.iter().zip(&kx).map(|(a, b)| a * b).sum();
-        if !lambda.is_finite() {
-            return Err(no_convergence(count));
-        }
-        values.push(lambda);
-        vectors.col_as_slice_mut(j).copy_from_slice(&col);
     }
-    // One step of subspace iteration with Rayleigh-Ritz on the pencil itself: Z = (K - sigma
-    // M)^-1 M X, then the count x count pencil (Z^T K Z, Z^T M Z). The tridiagonal inverse
-    // iteration leaves O(ulp ||C||) in every vector; near-zero (rigid-body) eigenvalues, whose
-    // Rayleigh quotients x^T K x carry the cancellation error of ||K||, sit 1e-12 below the
-    // first elastic eigenvalue instead of at round-off of the shifted problem (the free-shell
-    // rigid-mode requirement of 1e-6 in frequency).
-    let mut z = Mat::<f64>::zeros(n, count);
-    let mut scales = vec![0.0; count];
-    for (j, scale) in scales.iter_mut().enumerate() {
-        m.mul_vec(vectors.col_as_slice(j), &mut mx);
-        chol.solve_in_place(&mut mx);
-        // Unit M-norm columns keep the projected mass near the identity (the rigid columns
-        // grow by 1 / |lambda - sigma|, the others much less).
-        m.mul_vec(&mx, &mut kx);
-        let norm2: f64 = mx.iter().zip(&kx).map(|(a, b)| a * b).sum();
-        if !(norm2.is_finite() && norm2 > 0.0) {
-            return Err(no_convergence(count));
-        }
-        let inv = 1.0 / norm2.sqrt();
-        *scale = inv;
-        for (dst, v) in z.col_as_slice_mut(j).iter_mut().zip(&mx) {
-            *dst = v * inv;
-        }
-    }
-    // The shifted projection needs no product with K (whose cancellation would put the
-    // rigid eigenvalues at round-off of ||K||): (K - sigma M) z_j = s_j M x_j, so
-    // z_i^T (K - sigma M) z_j = s_j (M z_i)^T x_j.
-    let mut mz = Mat::<f64>::zeros(n, count);
-    for j in 0..count {
-        m.mul_vec(z.col_as_slice(j), mz.col_as_slice_mut(j));
-    }
-    let shifted = |i: usize, j: usize| -> f64 {
-        scales[j] * (0..n).map(|r| mz[(r, i)] * vectors[(r, j)]).sum::<f64>()
-    };
-    let kr = Mat::from_fn(count, count, |i, j| 0.5 * (shifted(i, j) + shifted(j, i)));
-    let mr = Mat::from_fn(count, count, |i, j| {
-        let a: f64 = (0..n).map(|r| z[(r, i)] * mz[(r, j)]).sum();
-        let b: f64 = (0..n).map(|r| z[(r, j)] * mz[(r, i)]).sum();
-        0.5 * (a + b)
-    });
-    if let Ok(small) = crate::eigen::dense::generalized_eigh(kr.as_ref(), mr.as_ref()) {
-        let q = &small.vectors;
-        vectors = &z * q;
-        values = small.values.iter().map(|t| t + shift).collect();
-    }
-    // Rayleigh quotients can swap nearly equal neighbours: keep the order ascending.
-    let mut order: Vec<usize> = (0..count).collect();
-    order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
-    let values_sorted = order.iter().map(|&i| values[i]).collect();
-    let vectors_sorted = Mat::from_fn(n, count, |i, j| vectors[(i, order[j])]);
-    Ok(GeneralizedEigen {
-        values: values_sorted,
-        vectors: vectors_sorted,
-    })
+    Ok(GeneralizedEigen { values, vectors })
 }
 
 /// X <- L^-1 X for X row-major n x n and L lower triangular with half-bandwidth w - 1 (band
@@ -229,14 +176,14 @@ fn forward_rows(
     }
 }
 
-/// Orthonormal eigenvectors (column-major n x count, by descending eigenvalue) of the `count`
-/// largest eigenvalues of the symmetric matrix whose lower triangle is in `a` (column-major
-/// n x n, overwritten by the reflectors).
+/// The `count` largest eigenvalues (descending) and their orthonormal eigenvectors (column-major
+/// n x count) of the symmetric matrix whose lower triangle is in `a` (column-major n x n,
+/// overwritten by the reflectors).
 fn largest_symmetric_eigenvectors(
     a: &mut [f64],
     n: usize,
     count: usize,
-) -> Result<Vec<f64>, CoreError> {
+) -> Result<(Vec<f64>, Vec<f64>), CoreError> {
     let mut d = vec![0.0; n];
     let mut e = vec![0.0; n.saturating_sub(1)];
     let mut tau = vec![0.0; n.saturating_sub(1)];
@@ -265,7 +212,7 @@ fn largest_symmetric_eigenvectors(
     if zv.iter().any(|v| !v.is_finite()) {
         return Err(no_convergence(count));
     }
-    Ok(zv)
+    Ok((mu, zv))
 }
 
 /// Householder reduction of the symmetric matrix in the lower triangle of `a` (column-major
@@ -394,37 +341,41 @@ fn largest_tridiagonal_eigenvalues(d: &[f64], e: &[f64], count: usize) -> Vec<f6
     // count(x) = number of eigenvalues below x.
     let mut lo = vec![glo; count];
     let mut hi = vec![ghi; count];
-    let mut x = vec![0.0; count];
+    let mut x = Vec::with_capacity(count);
     let mut q = vec![0.0; count];
     let mut cnt = vec![0usize; count];
     let done = |lo: f64, hi: f64| hi - lo <= 4.0 * f64::EPSILON * lo.abs().max(hi.abs()) + pivmin;
     for _ in 0..MAX_BISECTION_ROUNDS {
-        if lo.iter().zip(&hi).all(|(&l, &h)| done(l, h)) {
+        // One probe per distinct unfinished bracket: the brackets start equal and separate
+        // only gradually, so probing each would repeat the same Sturm count many times.
+        x.clear();
+        for t in 0..count {
+            let distinct = t == 0 || lo[t] != lo[t - 1] || hi[t] != hi[t - 1];
+            if distinct && !done(lo[t], hi[t]) {
+                x.push(0.5 * (lo[t] + hi[t]));
+            }
+        }
+        if x.is_empty() {
             break;
         }
-        for t in 0..count {
-            x[t] = 0.5 * (lo[t] + hi[t]);
-            q[t] = 1.0;
-            cnt[t] = 0;
-        }
-        // Sturm counts of all midpoints.
+        let probes = x.len();
+        let (q, cnt) = (&mut q[..probes], &mut cnt[..probes]);
+        q.fill(1.0);
+        cnt.fill(0);
+        // Sturm counts of all probes, branch-free so that the independent recurrences (and
+        // their divisions) vectorise across the probes.
         for i in 0..n {
             let di = d[i];
             let ei2 = if i > 0 { e2[i - 1] } else { 0.0 };
             for ((qt, ct), &xt) in q.iter_mut().zip(cnt.iter_mut()).zip(&x) {
-                let mut v = di - xt - ei2 / *qt;
-                if v.abs() < pivmin {
-                    v = -pivmin;
-                }
-                if v <= 0.0 {
-                    *ct += 1;
-                }
+                let v = di - xt - ei2 / *qt;
+                let v = if v.abs() < pivmin { -pivmin } else { v };
+                *ct += (v <= 0.0) as usize;
                 *qt = v;
             }
         }
         // Every probe narrows every bracket it lies in.
-        for s in 0..count {
-            let (xs, cs) = (x[s], cnt[s]);
+        for (&xs, &cs) in x.iter().zip(cnt.iter()) {
             for t in 0..count {
                 let idx = n - 1 - t;
                 if cs <= idx {
@@ -516,10 +467,12 @@ fn tridiagonal_eigenvectors(d: &[f64], e: &[f64], mu: &[f64]) -> Result<Vec<f64>
             }
         }
         u1[n - 1] = p;
+        // Reciprocal pivots: the solves below multiply instead of divide.
         for u in u1.iter_mut() {
             if u.abs() < piv_tol {
                 *u = if *u < 0.0 { -piv_tol } else { piv_tol };
             }
+            *u = 1.0 / *u;
         }
         // Random start.
         for bi in b.iter_mut() {
@@ -546,10 +499,10 @@ fn tridiagonal_eigenvectors(d: &[f64], e: &[f64], mu: &[f64]) -> Result<Vec<f64>
                 b[i + 1] -= mult[i] * b[i];
             }
             // Backward: U z = b.
-            zj[n - 1] = b[n - 1] / u1[n - 1];
-            zj[n - 2] = (b[n - 2] - u2[n - 2] * zj[n - 1]) / u1[n - 2];
+            zj[n - 1] = b[n - 1] * u1[n - 1];
+            zj[n - 2] = (b[n - 2] - u2[n - 2] * zj[n - 1]) * u1[n - 2];
             for i in (0..n.saturating_sub(2)).rev() {
-                zj[i] = (b[i] - u2[i] * zj[i + 1] - u3[i] * zj[i + 2]) / u1[i];
+                zj[i] = (b[i] - u2[i] * zj[i + 1] - u3[i] * zj[i + 2]) * u1[i];
             }
             // Gram-Schmidt (twice) against the cluster, then normalise.
             for _ in 0..2 {
