@@ -12,20 +12,20 @@ use crate::error::CoreError;
 ///
 /// Measured with the ignored test `timing_dense_vs_shift_invert` in `shift_invert.rs`
 /// (release build, 2-core machine, FE-like random pencil of stack-notes 7.2, half-bandwidth 11,
-/// 10 modes; best of 5): dense / shift-invert 0.6 / 6.0 ms at 60 dof, 3.5 / 6.8 at 120,
-/// 6.4 / 8.6 at 180, 12.6 / 16.9 at 240, 21.6 / 15.2 at 300, 543 / 86 at 1002. The crossover
-/// lies between 240 and 300 dof. This random pencil has a tightly clustered low spectrum (the
-/// worst case for Lanczos: 20-40 restarts); the shell pencils converge in a few restarts, so
-/// 250 errs on the side of dense, which also returns every pair exactly to round-off.
+/// 10 modes; 2026-12-15): dense / shift-invert 1.6 / 2.0 ms at 120 dof, 4.0 / 3.0 at 180,
+/// 7.1 / 4.6 at 240, 11.8 / 5.3 at 300, 249 / 25 at 1002. This random pencil has a tightly
+/// clustered low spectrum (the worst case for Lanczos: 13-55 restarts); the shell pencils
+/// converge faster.
 ///
 /// On the shell pencils themselves (`cargo bench --bench shell_harmonic`, the torus of
-/// benches/bench_shell.py, n = 4, 10 modes, machine under load, 2026-12-14; dense /
-/// shift-invert) the crossover is near 90 dof: 0.46 / 1.2 ms at 58 dof, 1.35 / 1.28 at 94,
-/// 2.1 / 1.5 at 118, 4.9 / 1.7 at 178. Lowering the threshold to 100 was tried and kept out:
-/// the rigid-body frequencies of free shells then come out of Lanczos at ~1e-6 of the first
-/// elastic one instead of ~1e-9 (`free_kinked_shell_keeps_rigid_body_modes` fails marginally),
-/// because a Rayleigh quotient resolves lambda = 0 only to round-off times ||K||.
-pub const AUTO_DENSE_MAX_DOF: usize = 250;
+/// benches/bench_shell.py, n = 4, 10 modes, 2026-12-15, after the subset dense solver and the
+/// Lanczos with one Rayleigh-Ritz check per restart cycle; dense / shift-invert) the crossover
+/// is near 100 dof: 0.16 / 0.30 ms at 58 dof, 0.36 / 0.46 at 94, 0.58 / 0.44 at 118,
+/// 1.5 / 0.60 at 178, 42 / 1.7 at 598. Both solvers now take lambda = sigma + 1 / mu, so the
+/// rigid-body zeros of free shells come out at round-off of |sigma| from either (an earlier
+/// Lanczos took Rayleigh quotients x^T K x, resolving them only to round-off of ||K||, which
+/// kept this threshold at 250).
+pub const AUTO_DENSE_MAX_DOF: usize = 100;
 
 /// Which solver [`lowest_eigenpairs`] uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -31,12 +31,13 @@
 //!    on the 3000-dof FE-like pencil of the tests (p = 1 about as fast, p >= 3 slower, p = 6
 //!    two to three times slower).
 //! 5. Convergence of a Ritz pair (mu, y) is ||A y - mu y|| <= max(tolerance mu, 1e-13 mu_max),
-//!    screened after every block with a cheap estimate from the newest block and confirmed with
-//!    explicitly formed Ritz vectors before it is accepted. The converged y are mapped back, x = R^-T y, and a final
-//!    Rayleigh-Ritz on span(X) with the true K and M (a count x count dense generalized solve)
-//!    gives the eigenvalues as Rayleigh quotients (accurate to the square of the residual,
-//!    better than sigma + 1/mu), exactly M-orthonormal vectors and the ordering. Each pair is
-//!    then verified with the true normwise backward error
+//!    checked when the basis reaches its full size (once per restart cycle) with a cheap
+//!    estimate from the newest block and confirmed with explicitly formed Ritz vectors before
+//!    it is accepted. The converged pairs are mapped back, x = R^-T y / sqrt(mu) (M-orthonormal)
+//!    and lambda = sigma + 1 / mu (the Ritz value is a Rayleigh quotient of A, accurate to the
+//!    square of the residual, and carries no cancellation: a rigid-body 0 comes out at
+//!    round-off of |sigma|, where a Rayleigh quotient x^T K x would give round-off of ||K||).
+//!    Each pair is then verified with the true normwise backward error
 //!    ||K x - lambda M x|| / ((||K|| + |lambda| ||M||) ||x||) (infinity norms of the matrices)
 //!    against [`ShiftInvertOptions::residual_tolerance`] before anything is returned.
 //! 6. Sturm check: the negative pivots of a band L D L^T of K - tau M, tau just above
@@ -51,7 +52,6 @@ use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 
 use super::banded::{BandCholesky, SymBand};
-use super::dense::generalized_eigh;
 use crate::error::CoreError;
 
 /// Default shift as a fraction of the eigenvalue scale min_i K_ii / M_ii ([`default_shift`]).
@@ -338,9 +338,12 @@ fn lanczos(op: &Operator<'_>, n: usize, prm: &LanczosParams) -> Result<Krylov, C
     let mut last = (0, j);
 
     loop {
-        // Rayleigh-Ritz check once the basis holds count + p vectors (at the latest at the
-        // restart size, which is at least count + 2 p, or n).
-        if j >= (count + p).min(n) {
+        // Rayleigh-Ritz check when the basis reaches its full size (the restart size, at
+        // least count + 2 p, or n): one dense eigen-decomposition of H per restart cycle.
+        // Checking after every block instead converged a few operator applications earlier
+        // but paid an O(j^3) decomposition per block, which dominated small pencils (58 dof:
+        // 0.8 ms against 0.26 ms for the dense solver).
+        if j >= mmax.min(n) {
             // Rayleigh-Ritz on the basis.
             let hs = Mat::from_fn(j, j, |a, b| 0.5 * (h[(a, b)] + h[(b, a)]));
             let (evd_s, evd_u) =
@@ -698,7 +701,8 @@ pub fn shift_invert_lowest(
         let kr = lanczos(&op, n, &prm)?;
         restarts += kr.restarts;
         applications += kr.applications;
-        let (values, x, worst, verified) = refine(k, m, &chol, &kr, count, (nk, nm), options)?;
+        let (values, x, worst, verified) =
+            refine(k, m, &chol, &kr, sigma, count, (nk, nm), options)?;
         if verified < count {
             return Err(CoreError::NoConvergence {
                 what: "shift-invert Lanczos (true residual check)",
@@ -747,78 +751,67 @@ pub fn shift_invert_lowest(
     })
 }
 
-/// x = R^-T y, Rayleigh-Ritz with the true K and M on span(X), and the backward errors:
-/// (values ascending, M-orthonormal vectors, worst backward error, pairs within tolerance).
+/// x = R^-T y / sqrt(mu) and lambda = sigma + 1 / mu for each converged Ritz pair (mu, y), and
+/// the true backward errors: (values ascending, M-orthonormal vectors, worst backward error,
+/// pairs within tolerance).
+///
+/// The Ritz values are Rayleigh quotients of the symmetric operator A (error of the order of
+/// the squared residual) and the largest mu carry no cancellation, so lambda is exact to
+/// round-off of |lambda - sigma|, rigid-body zeros included; a Rayleigh-Ritz step with the true
+/// K would put those at round-off of ||K|| instead. The Ritz vectors are orthonormal (full
+/// re-orthogonalisation) with Y^T A Y = diag(mu) to the residual, so the x are M-orthonormal:
+/// X^T M X = D^-1/2 Y^T A Y D^-1/2 = I with D = diag(mu).
 fn refine(
     k: &SymBand,
     m: &SymBand,
     chol: &BandCholesky,
     kr: &Krylov,
+    sigma: f64,
     count: usize,
     (nk, nm): (f64, f64),
     options: &ShiftInvertOptions,
 ) -> Result<(Vec<f64>, Mat<f64>, f64, usize), CoreError> {
     let n = k.n();
     let mut x = Mat::<f64>::zeros(n, count);
-    let mut kx = Mat::<f64>::zeros(n, count);
-    let mut mx = Mat::<f64>::zeros(n, count);
-    let mut t = vec![0.0; n];
-    let mut out = vec![0.0; n];
-    for a in 0..count {
-        t.copy_from_slice(col(&kr.y, n, a));
-        chol.solve_upper_in_place(&mut t);
-        // Scale by 1 / sqrt(mu) so the columns are near M-unit (X^T M X = diag(mu) before).
-        let sc = 1.0 / kr.mu[a].abs().sqrt().max(f64::MIN_POSITIVE);
-        for v in t.iter_mut() {
-            *v *= sc;
-        }
-        k.mul_vec(&t, &mut out);
-        for i in 0..n {
-            x[(i, a)] = t[i];
-            kx[(i, a)] = out[i];
-        }
-        m.mul_vec(&t, &mut out);
-        for (i, &v) in out.iter().enumerate() {
-            mx[(i, a)] = v;
-        }
-    }
-    // Products with faer sequential (the `*` operators take its global parallelism, whose
-    // blocking depends on the enclosing rayon pool: sweeps must not depend on the thread count).
-    let mul = |a: MatRef<'_, f64>, b: MatRef<'_, f64>| {
-        let mut c = Mat::<f64>::zeros(a.nrows(), b.ncols());
-        matmul(c.as_mut(), Accum::Replace, a, b, 1.0, Par::Seq);
-        c
-    };
-    let kr_small = mul(x.transpose(), kx.as_ref());
-    let mr_small = mul(x.transpose(), mx.as_ref());
-    let sym = |a: &Mat<f64>| Mat::from_fn(count, count, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-    let small = generalized_eigh(sym(&kr_small).as_ref(), sym(&mr_small).as_ref())?;
-    let q = &small.vectors;
-    let x = mul(x.as_ref(), q.as_ref());
-    let kx = mul(kx.as_ref(), q.as_ref());
-    let mx = mul(mx.as_ref(), q.as_ref());
+    let mut values = Vec::with_capacity(count);
+    let (mut kx, mut mx) = (vec![0.0; n], vec![0.0; n]);
     let mut worst = 0.0_f64;
     let mut verified = 0usize;
-    for (a, &lam) in small.values.iter().enumerate() {
-        let r = (0..n)
-            .map(|i| (kx[(i, a)] - lam * mx[(i, a)]).powi(2))
+    // Ritz values come descending: lambda ascending.
+    for a in 0..count {
+        let mu = kr.mu[a];
+        let lam = if mu > 0.0 { sigma + 1.0 / mu } else { f64::NAN };
+        let xa = x.col_as_slice_mut(a);
+        xa.copy_from_slice(col(&kr.y, n, a));
+        chol.solve_upper_in_place(xa);
+        let sc = 1.0 / mu.abs().sqrt().max(f64::MIN_POSITIVE);
+        xa.iter_mut().for_each(|v| *v *= sc);
+        k.mul_vec(xa, &mut kx);
+        m.mul_vec(xa, &mut mx);
+        let r = kx
+            .iter()
+            .zip(&mx)
+            .map(|(kv, mv)| (kv - lam * mv).powi(2))
             .sum::<f64>()
             .sqrt();
-        let denom = (nk + lam.abs() * nm) * x.col(a).norm_l2();
+        let xn = xa.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let denom = (nk + lam.abs() * nm) * xn;
         let eta = if denom > 0.0 { r / denom } else { r };
         let eta = if eta.is_finite() { eta } else { f64::INFINITY };
         if eta <= options.residual_tolerance {
             verified += 1;
         }
         worst = worst.max(eta);
+        values.push(lam);
     }
-    Ok((small.values, x, worst, verified))
+    Ok((values, x, worst, verified))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::eigen::banded::tests::{fe_pencil, spd_block, Lcg};
+    use crate::eigen::dense::generalized_eigh;
     use std::time::Instant;
 
     /// Largest |X^T M X - I| entry.

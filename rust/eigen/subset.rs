@@ -10,15 +10,16 @@
 //!    bisected together, to 4 ulp relative),
 //! 3. their eigenvectors by inverse iteration on T (tridiagonal LU with partial pivoting, as
 //!    LAPACK's `dstein`), Gram-Schmidt within clusters of eigenvalues closer than 1e-3 ||T||,
-//! 4. y = Q z, x = L^-T y, M-normalised, and lambda the Rayleigh quotient x^T K x, exactly as
-//!    the full dense routine does.
+//! 4. y = Q z, x = L^-T y, M-normalised, and lambda = sigma + 1 / mu: the largest mu carry no
+//!    cancellation, so every lambda, a rigid-body 0 included, is exact to round-off of
+//!    |lambda - sigma| (a Rayleigh quotient x^T K x would carry the round-off of ||K||).
 //!
 //! Cost: 4/3 n^3 for the tridiagonalisation (one fused pass over the trailing block per step)
 //! plus O(n^2 count), against the full decomposition's tridiagonalisation, tridiagonal solver
 //! and back-transformation of all n vectors. Measured with the ignored test `subset_timing`
-//! (release, 2-core machine under load, 10 pairs, best of 10-50): about 2x faster than
-//! `lowest_dense_shift_invert` from 58 to 250 dof (e.g. 0.26-0.39 / 0.70-0.76 ms at 58,
-//! 1.8-2.5 / 5.2-5.9 ms at 150, 7.2-8.8 / 14-16 ms at 250 on FE-like pencils).
+//! (release, 2-core machine, 10 pairs, best of 10-50): 2.5-2.9x faster than
+//! `lowest_dense_shift_invert` from 58 to 250 dof (0.16-0.24 / 0.42-0.64 ms at 58,
+//! 1.1-1.2 / 3.1-3.4 ms at 150, 3.7-4.0 / 9.1-10.2 ms at 250 on FE-like pencils).
 
 use faer::Mat;
 
