@@ -385,6 +385,9 @@ struct HarmonicModes {
     half_bandwidth: usize,
 }
 
+/// The prestressed state (None without a load) and one dict per (harmonic, family) row.
+type ModesOut<'py> = (Option<Bound<'py, PyDict>>, Vec<Bound<'py, PyDict>>);
+
 /// Reduced K and M as NumPy arrays and the full dof index of each row.
 type MatricesOut<'py> = (
     Bound<'py, PyArray2<f64>>,
@@ -467,7 +470,7 @@ impl CompiledShell {
         equilibrium: &str,
         increments: usize,
         cutbacks: usize,
-    ) -> PyResult<(Option<Bound<'py, PyDict>>, Vec<Bound<'py, PyDict>>)> {
+    ) -> PyResult<ModesOut<'py>> {
         let nonlinear = parse_equilibrium(equilibrium)?;
         let newton = NewtonOptions {
             increments,

@@ -686,9 +686,9 @@ class ShellModel:
         ``family``: ``"auto"`` (the ``"cos"`` family for every n, plus the torsional ``"sin"``
         family at n = 0, so both n = 0 families are reported), ``"cos"``, ``"sin"`` or
         ``"both"``. ``keep_shapes=False`` drops the mode shapes to save memory. ``solver``:
-        ``"dense"`` (a dense shift-invert reduction, all pairs, O(dof^3)), ``"shift_invert"``
-        (banded Cholesky of K - sigma M and block Lanczos, O(dof b^2)) or ``"auto"`` (dense up
-        to 250 dof); both are exact to round-off and agree to 1e-8.
+        ``"dense"`` (a dense shift-invert reduction, the wanted pairs only, O(dof^3)),
+        ``"shift_invert"`` (banded Cholesky of K - sigma M and block Lanczos, O(dof b^2)) or
+        ``"auto"`` (dense up to 100 dof); both are exact to round-off and agree to 1e-8.
 
         ``pressure`` (Pa, positive along the normal: it inflates a meridian traversed
         counter-clockwise) and ``omega`` (rad/s about the axis) give a prestressed solve: the

@@ -761,6 +761,7 @@ pub fn shift_invert_lowest(
 /// K would put those at round-off of ||K|| instead. The Ritz vectors are orthonormal (full
 /// re-orthogonalisation) with Y^T A Y = diag(mu) to the residual, so the x are M-orthonormal:
 /// X^T M X = D^-1/2 Y^T A Y D^-1/2 = I with D = diag(mu).
+#[allow(clippy::too_many_arguments)]
 fn refine(
     k: &SymBand,
     m: &SymBand,

@@ -18,6 +18,7 @@
 
 pub mod assembly;
 pub mod band_assembly;
+pub mod band_lu;
 pub mod constraints;
 pub mod element;
 pub mod geometry;

@@ -45,10 +45,12 @@
 //! the tests check in closed form.
 
 use super::assembly::{check_walls, element_dofs};
+use super::band_assembly::reduced_half_bandwidth;
+use super::band_lu::Band;
 use super::constraints::Reduction;
 use super::element::{
-    add_outer_sym, element_frame, element_mask, field_rows, mirror, strains, Family, Harmonic,
-    Matrix12, Row, ELEMENT_DOF,
+    add_rank, element_frame, element_mask, field_rows, mirror, strains, Family, Harmonic, Matrix12,
+    Row, ELEMENT_DOF,
 };
 use super::geometry::Meridian;
 use super::laminate::Wall;
@@ -78,45 +80,79 @@ pub struct ElementNonlinear {
     pub k_ext: Matrix12,
 }
 
+/// What a Gauss point of an element contributes independently of the displacement: the
+/// linear strain rows, the rotation row, the load rows and the volume weight. A solve
+/// computes them once ([`NewtonSystem`]), not at every iteration: the same bits, and about
+/// 40 % of a Newton iteration on the reference tire saved (the meridian evaluation, Hermite
+/// rows and Sanders' relations at every point).
+#[derive(Debug, Clone, Copy)]
+struct PointRows {
+    /// Rows of (e_s, e_th, g_sth, k_s, k_th, k_sth).
+    lin: [Row; 6],
+    /// Row of phi_s.
+    phi: Row,
+    /// Rows of W and U.
+    w: Row,
+    u: Row,
+    /// Row of the radial displacement cos psi U + sin psi W.
+    dr: Row,
+    r: f64,
+    /// Weight x length x r x 2 pi.
+    dv: f64,
+}
+
+/// The Gauss points of element `el`.
+fn element_points<'a>(
+    meridian: &'a Meridian,
+    el: &'a MeshElement,
+    quad: &'a GaussLegendre,
+) -> impl Iterator<Item = PointRows> + 'a {
+    let (len, k1) = element_frame(meridian, el);
+    let mask = element_mask(N0_COSINE);
+    quad.points()
+        .iter()
+        .zip(quad.weights())
+        .map(move |(&xi, &wq)| {
+            let p = meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
+            let f = field_rows(xi, len, k1, &mask);
+            let st = strains(&p, 0.0, &f);
+            PointRows {
+                lin: [
+                    st.membrane[0],
+                    st.membrane[1],
+                    st.membrane[2],
+                    st.bending[0],
+                    st.bending[1],
+                    st.bending[2],
+                ],
+                phi: st.phi_s,
+                w: f.w[0],
+                u: f.u[0],
+                dr: f.u[0] * p.cos_psi + f.w[0] * p.sin_psi,
+                r: p.r,
+                dv: wq * len * p.r * FAC,
+            }
+        })
+}
+
 /// The nonlinear strains (eps_s, eps_th, g_sth, k_s, k_th, k_sth) at one point and the
-/// tangent rows d eps / dq, plus the rotation row and the linear rows used by the loads.
+/// tangent rows d eps / dq.
 struct PointState {
     eps: [f64; 6],
     bt: [Row; 6],
-    phi_row: Row,
     phi_s: f64,
 }
 
-fn point_state(
-    p: &super::geometry::MeridianPoint,
-    f: &super::element::Fields<Row>,
-    q: &[f64; ELEMENT_DOF],
-) -> (PointState, super::element::Strains<Row>) {
-    let st = strains(p, 0.0, f);
-    let phi_s = st.phi_s.dot(q);
-    let mut bt = [
-        st.membrane[0],
-        st.membrane[1],
-        st.membrane[2],
-        st.bending[0],
-        st.bending[1],
-        st.bending[2],
-    ];
+fn point_state(g: &PointRows, q: &[f64; ELEMENT_DOF]) -> PointState {
+    let phi_s = g.phi.dot(q);
+    let mut bt = g.lin;
     let mut eps = [0.0; 6];
     for (e, b) in eps.iter_mut().zip(&bt) {
         *e = b.dot(q);
     }
     eps[0] += 0.5 * phi_s * phi_s;
-    bt[0] = bt[0] + st.phi_s * phi_s;
-    (
-        PointState {
-            eps,
-            bt,
-            phi_row: st.phi_s,
-            phi_s,
-        },
-        st,
-    )
+    bt[0] = bt[0] + g.phi * phi_s;
+    PointState { eps, bt, phi_s }
 }
 
 /// N = A eps + B k, M = B eps + D k at one point.
@@ -151,8 +187,21 @@ pub fn element_nonlinear(
     pressure: f64,
     omega: f64,
 ) -> ElementNonlinear {
-    let (len, k1) = element_frame(meridian, el);
-    let mask = element_mask(N0_COSINE);
+    let points = element_points(meridian, el, quad);
+    element_nonlinear_at(points, wall, q, pressure, omega, true)
+}
+
+/// [`element_nonlinear`] from the element's Gauss points, the two tangents only with
+/// `tangent` (else left zero): the forces alone cost a fraction of the whole, and are the
+/// same bits either way.
+fn element_nonlinear_at(
+    points: impl IntoIterator<Item = impl std::borrow::Borrow<PointRows>>,
+    wall: &Wall,
+    q: &[f64; ELEMENT_DOF],
+    pressure: f64,
+    omega: f64,
+    tangent: bool,
+) -> ElementNonlinear {
     let c = wall.abd();
     let mut out = ElementNonlinear {
         f_int: [0.0; ELEMENT_DOF],
@@ -161,11 +210,10 @@ pub fn element_nonlinear(
         k_ext: [[0.0; ELEMENT_DOF]; ELEMENT_DOF],
     };
     let w2 = omega * omega * wall.mass.i0;
-    for (&xi, &wq) in quad.points().iter().zip(quad.weights()) {
-        let p = meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
-        let f = field_rows(xi, len, k1, &mask);
-        let (ps, st) = point_state(&p, &f, q);
-        let dv = wq * len * p.r * FAC;
+    for g in points {
+        let g = g.borrow();
+        let ps = point_state(g, q);
+        let dv = g.dv;
         let s = resultants(&c, &ps.eps);
         // Internal force.
         for (b, si) in ps.bt.iter().zip(s) {
@@ -173,44 +221,56 @@ pub fn element_nonlinear(
                 *fi += dv * si * bj;
             }
         }
-        // Material tangent B_t^T C B_t.
-        for (bi, ci) in ps.bt.iter().zip(&c) {
-            let mut cb = Row::ZERO;
-            for (bj, &cij) in ps.bt.iter().zip(ci) {
-                if cij != 0.0 {
-                    cb = cb + *bj * cij;
+        if tangent {
+            // Material tangent B_t^T C B_t and initial stress N_s phi_s'^T phi_s' as one
+            // rank-7 update of full rows (the contiguous inner loop vectorises; symmetric
+            // outer products on the upper triangle did not), mirrored below.
+            let mut rows = [Row::ZERO; 7];
+            let mut crows = [Row::ZERO; 7];
+            rows[..6].copy_from_slice(&ps.bt);
+            rows[6] = g.phi;
+            for (ci, cbi) in c.iter().zip(crows.iter_mut()) {
+                for (&cij, bj) in ci.iter().zip(&ps.bt) {
+                    if cij != 0.0 {
+                        *cbi = *cbi + *bj * (cij * dv);
+                    }
                 }
             }
-            add_outer_sym(&mut out.k_t, bi, &cb, 0.5 * dv);
+            crows[6] = g.phi * (dv * s[0]);
+            add_rank(&mut out.k_t, &rows, &crows);
         }
-        // Initial stress N_s phi_s'^T phi_s'.
-        add_outer_sym(&mut out.k_t, &ps.phi_row, &ps.phi_row, 0.5 * dv * s[0]);
         // Follower pressure on the deformed surface.
         if pressure != 0.0 {
-            let e_s = st.membrane[0].dot(q);
-            let e_th = st.membrane[1].dot(q);
+            let (e_s_row, e_th_row) = (&g.lin[0], &g.lin[1]);
+            let e_s = e_s_row.dot(q);
+            let e_th = e_th_row.dot(q);
             let cp = pressure * dv;
             let (a_w, a_u) = ((1.0 + e_th) * (1.0 + e_s), (1.0 + e_th) * ps.phi_s);
-            for ((fi, wi), ui) in out.f_ext.iter_mut().zip(f.w[0].0).zip(f.u[0].0) {
+            for ((fi, wi), ui) in out.f_ext.iter_mut().zip(g.w.0).zip(g.u.0) {
                 *fi += cp * (a_w * wi + a_u * ui);
             }
-            let dw = st.membrane[1] * (1.0 + e_s) + st.membrane[0] * (1.0 + e_th);
-            let du = st.membrane[1] * ps.phi_s + st.phi_s * (1.0 + e_th);
-            add_outer(&mut out.k_ext, &f.w[0], &dw, cp);
-            add_outer(&mut out.k_ext, &f.u[0], &du, cp);
+            if tangent {
+                let dw = *e_th_row * (1.0 + e_s) + *e_s_row * (1.0 + e_th);
+                let du = *e_th_row * ps.phi_s + g.phi * (1.0 + e_th);
+                add_outer(&mut out.k_ext, &g.w, &dw, cp);
+                add_outer(&mut out.k_ext, &g.u, &du, cp);
+            }
         }
         // Centrifugal load on the deformed radius.
         if w2 != 0.0 {
-            let dr = f.u[0] * p.cos_psi + f.w[0] * p.sin_psi;
-            let rdef = p.r + dr.dot(q);
+            let rdef = g.r + g.dr.dot(q);
             let co = w2 * dv;
-            for (fi, di) in out.f_ext.iter_mut().zip(dr.0) {
+            for (fi, di) in out.f_ext.iter_mut().zip(g.dr.0) {
                 *fi += co * rdef * di;
             }
-            add_outer(&mut out.k_ext, &dr, &dr, co);
+            if tangent {
+                add_outer(&mut out.k_ext, &g.dr, &g.dr, co);
+            }
         }
     }
-    mirror(&mut out.k_t);
+    if tangent {
+        mirror(&mut out.k_t);
+    }
     out
 }
 
@@ -223,13 +283,9 @@ pub fn element_nonlinear_resultants(
     q: &[f64; ELEMENT_DOF],
     out: &mut [StressResultants],
 ) {
-    let (len, k1) = element_frame(meridian, el);
-    let mask = element_mask(N0_COSINE);
     let c = wall.abd();
-    for (&xi, o) in quad.points().iter().zip(out.iter_mut()) {
-        let p = meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
-        let (ps, _) = point_state(&p, &field_rows(xi, len, k1, &mask), q);
-        let s = resultants(&c, &ps.eps);
+    for (g, o) in element_points(meridian, el, quad).zip(out.iter_mut()) {
+        let s = resultants(&c, &point_state(&g, q).eps);
         *o = StressResultants {
             n_s: s[0],
             n_th: s[1],
@@ -486,7 +542,10 @@ impl ShellModel {
     }
 
     /// Reduced residual, load norm and (optionally) tangent at reduced dof `y`, load factor
-    /// `lambda`.
+    /// `lambda`, through the dense full matrices: the former path, the reference of
+    /// [`TangentStorage::Dense`].
+    #[cfg(test)]
+    #[allow(clippy::too_many_arguments)]
     fn nonlinear_reduced_state(
         &self,
         r: &Reduced,
@@ -529,6 +588,66 @@ impl ShellModel {
         Ok((res, load, kt))
     }
 
+    /// f_int and f_ext at the full dof `d` into `f_int`, `f_ext` (overwritten) and, with
+    /// `band`, the REDUCED tangent T^T (K_T - lambda K_ext) T straight into it element by
+    /// element through the elimination map (as [`super::band_assembly`] does for symmetric
+    /// matrices; no dense matrix, no allocation).
+    #[allow(clippy::too_many_arguments)]
+    fn assemble_nonlinear_band(
+        &self,
+        red: &Reduction,
+        points: &[PointRows],
+        d: &[f64],
+        lambda: f64,
+        pressure: f64,
+        omega: f64,
+        f_int: &mut [f64],
+        f_ext: &mut [f64],
+        mut band: Option<&mut Band>,
+    ) {
+        f_int.fill(0.0);
+        f_ext.fill(0.0);
+        if let Some(b) = band.as_deref_mut() {
+            b.set_zero();
+        }
+        let gp = self.options.gauss_points;
+        for (el, pts) in self.mesh.elements.iter().zip(points.chunks_exact(gp)) {
+            let dofs = element_dofs(el.nodes);
+            let q: [f64; ELEMENT_DOF] = dofs.map(|g| d[g]);
+            let p = if self.loaded_zones[el.zone] {
+                pressure
+            } else {
+                0.0
+            };
+            let e = element_nonlinear_at(pts, &self.zones[el.zone], &q, p, omega, band.is_some());
+            for (a, &ga) in dofs.iter().enumerate() {
+                f_int[ga] += e.f_int[a];
+                f_ext[ga] += e.f_ext[a];
+            }
+            let Some(b) = band.as_deref_mut() else {
+                continue;
+            };
+            let rows: [&[(usize, f64)]; ELEMENT_DOF] =
+                std::array::from_fn(|a| red.map_row(dofs[a]));
+            for (a, ra) in rows.iter().enumerate() {
+                if ra.is_empty() {
+                    continue;
+                }
+                for (bb, rb) in rows.iter().enumerate() {
+                    let v = e.k_t[a][bb] - lambda * e.k_ext[a][bb];
+                    if v == 0.0 {
+                        continue;
+                    }
+                    for &(i, ci) in *ra {
+                        for &(j, cj) in *rb {
+                            b.add(i, j, ci * v * cj);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// The geometrically nonlinear axisymmetric equilibrium (n = 0 cosine) under the follower
     /// pressure `pressure` (along the tirefe normal, positive outward; [`super::prestress`])
     /// and the rotation `omega` about the axis, by load increments ([`NewtonOptions`]; module
@@ -537,6 +656,11 @@ impl ShellModel {
     /// Free shells are treated as by [`ShellModel::static_solve`] (the axial translation removed
     /// by the rank-one term c m m^T added to the tangent and c m (m^T d) to the residual; an
     /// unbalanced load is rejected), so the small-load limit is the linear solution.
+    ///
+    /// The reduced tangent K_T - lambda K_ext goes element by element straight into band
+    /// storage and is solved by a band LU without pivoting ([`super::band_lu`]; for a free
+    /// shell the rank-one term fills it, and a dense LU of it is used), O(n b^2) per
+    /// iteration instead of O(n^3).
     ///
     /// Errors: non-finite loads ([`CoreError::InvalidParameter`]), bad options
     /// ([`CoreError::InvalidParameter`]), [`CoreError::UnbalancedLoad`], and
@@ -550,6 +674,17 @@ impl ShellModel {
         pressure: f64,
         omega: f64,
         opts: &NewtonOptions,
+    ) -> Result<Equilibrium, CoreError> {
+        self.nonlinear_static_with(pressure, omega, opts, TangentStorage::Band)
+    }
+
+    /// [`ShellModel::nonlinear_static`] with a choice of tangent storage (tests compare them).
+    pub(super) fn nonlinear_static_with(
+        &self,
+        pressure: f64,
+        omega: f64,
+        opts: &NewtonOptions,
+        storage: TangentStorage,
     ) -> Result<Equilibrium, CoreError> {
         check_loads(pressure, omega)?;
         if opts.increments == 0 {
@@ -566,8 +701,8 @@ impl ShellModel {
                 rule: "must be positive and finite",
             });
         }
-        let r = self.nonlinear_reduced(pressure)?;
-        let mut y = vec![0.0; r.red.n_reduced()];
+        let mut w = NewtonSystem::new(self, pressure, omega, storage)?;
+        let mut y = vec![0.0; w.r.red.n_reduced()];
         let mut history = Vec::with_capacity(opts.increments);
         let mut converged_lambda = 0.0;
         let fail = |reason: String, lambda: f64, residual: f64| CoreError::NotConverged {
@@ -591,12 +726,11 @@ impl ShellModel {
                         residuals: Vec::new(),
                         load_norm: 0.0,
                     };
-                    let (mut res, load, mut kt) =
-                        self.nonlinear_reduced_state(&r, &y, lambda, pressure, omega, true)?;
+                    let (mut res, load) = w.state(&y, lambda, true)?;
                     let rn = norm(&res);
                     rec.residuals.push(rn);
                     rec.load_norm = load;
-                    if let Err(k) = solve_positive_pivots(&mut kt, &mut res) {
+                    if let Err(k) = w.solve(&mut res) {
                         return Err(fail(
                             format!("non-positive pivot {k} of the reduced tangent"),
                             converged_lambda,
@@ -607,8 +741,7 @@ impl ShellModel {
                         *a -= b;
                     }
                     rec.iterations = 1;
-                    let (res, _, _) =
-                        self.nonlinear_reduced_state(&r, &y, lambda, pressure, omega, false)?;
+                    let (res, _) = w.state(&y, lambda, false)?;
                     let rn = norm(&res);
                     rec.residuals.push(rn);
                     if !rn.is_finite() {
@@ -618,7 +751,7 @@ impl ShellModel {
                 }
                 Scheme::Newton => {
                     let start = y.clone();
-                    match self.newton_increment(&r, &mut y, lambda, pressure, omega, opts)? {
+                    match newton_increment(&mut w, &mut y, lambda, opts)? {
                         Ok(rec) => history.push(rec),
                         Err(_) if cuts < opts.cutbacks => {
                             // Retry from the last converged state with half the step.
@@ -640,80 +773,13 @@ impl ShellModel {
             }
             converged_lambda = lambda;
         }
-        let displacement = r.red.expand(&y);
+        let displacement = w.r.red.expand(&y);
         let prestress = self.prestress_nonlinear(displacement.clone(), pressure, omega)?;
         Ok(Equilibrium {
             displacement,
             prestress,
             history,
         })
-    }
-
-    /// Newton iterations of one load increment from `y` (updated in place) to load factor
-    /// `lambda`: the record, or why it failed and the last residual norm.
-    #[allow(clippy::type_complexity)]
-    fn newton_increment(
-        &self,
-        r: &Reduced,
-        y: &mut [f64],
-        lambda: f64,
-        pressure: f64,
-        omega: f64,
-        opts: &NewtonOptions,
-    ) -> Result<Result<IncrementRecord, (String, f64)>, CoreError> {
-        let mut rec = IncrementRecord {
-            load_factor: lambda,
-            iterations: 0,
-            residuals: Vec::new(),
-            load_norm: 0.0,
-        };
-        let mut last_step = f64::INFINITY;
-        loop {
-            let (mut res, load, mut kt) =
-                self.nonlinear_reduced_state(r, y, lambda, pressure, omega, true)?;
-            let rn = norm(&res);
-            rec.residuals.push(rn);
-            rec.load_norm = load;
-            if !rn.is_finite() {
-                return Ok(Err(("non-finite residual".into(), rn)));
-            }
-            let yn = norm(y);
-            if rn <= opts.tol * load && (rn == 0.0 || last_step <= opts.tol * yn) {
-                return Ok(Ok(rec));
-            }
-            if rn > 1e2 * rec.residuals[0] {
-                return Ok(Err((
-                    format!(
-                        "residual growing ({rn:.3e} from {:.3e} at the start of the increment)",
-                        rec.residuals[0]
-                    ),
-                    rn,
-                )));
-            }
-            if rec.iterations >= opts.max_iterations {
-                return Ok(Err((
-                    format!(
-                        "{} iterations reached at load factor {lambda:.6}",
-                        opts.max_iterations
-                    ),
-                    rn,
-                )));
-            }
-            if let Err(k) = solve_positive_pivots(&mut kt, &mut res) {
-                return Ok(Err((
-                    format!(
-                        "non-positive pivot {k} of the reduced tangent at load factor \
-                         {lambda:.6}"
-                    ),
-                    rn,
-                )));
-            }
-            for (a, b) in y.iter_mut().zip(&res) {
-                *a -= b;
-            }
-            last_step = norm(&res);
-            rec.iterations += 1;
-        }
     }
 
     /// The prestress of a nonlinear state: N = A eps + B k, M = B eps + D k at every Gauss point
@@ -747,6 +813,223 @@ impl ShellModel {
             resultants,
             displacement,
         })
+    }
+}
+
+/// How [`ShellModel::nonlinear_static_with`] stores and solves the reduced tangent.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum TangentStorage {
+    /// Assembled straight into band storage through the elimination map, solved by a band LU
+    /// ([`super::band_lu`]). An axially free shell's rank-one term c m m^T fills the matrix:
+    /// then the band is copied to a dense matrix, the term added and the dense LU used (a
+    /// Sherman-Morrison solve on the band LU of the matrix without the term would factor a
+    /// (nearly) singular matrix, the rigid translation being a near null vector, and would
+    /// change which pivot fails; the dense LU keeps the semantics and is as costly as before).
+    Band,
+    /// The former path, kept as the reference of the tests: the dense full K_T and K_ext
+    /// ([`ShellModel::nonlinear_system`]), dense T^T K T, dense LU.
+    #[cfg(test)]
+    Dense,
+}
+
+/// One nonlinear solve's reduced problem, loads and work storage (reused by every
+/// evaluation: no per-iteration matrix allocation on the band path).
+struct NewtonSystem<'a> {
+    model: &'a ShellModel,
+    r: Reduced,
+    pressure: f64,
+    omega: f64,
+    storage: TangentStorage,
+    /// The Gauss points of every element, element-major.
+    points: Vec<PointRows>,
+    /// Full f_int and f_ext.
+    f_int: Vec<f64>,
+    f_ext: Vec<f64>,
+    band: Band,
+    /// The dense reduced tangent (row-major) when it is the one solved (rank-one term, or the
+    /// dense storage).
+    dense: Vec<f64>,
+}
+
+impl<'a> NewtonSystem<'a> {
+    fn new(
+        model: &'a ShellModel,
+        pressure: f64,
+        omega: f64,
+        storage: TangentStorage,
+    ) -> Result<Self, CoreError> {
+        check_walls(&model.meridian, &model.zones)?;
+        let r = model.nonlinear_reduced(pressure)?;
+        let nr = r.red.n_reduced();
+        let hb = reduced_half_bandwidth(&r.red, &model.mesh);
+        let nd = model.n_dof();
+        let quad = GaussLegendre::new(model.options.gauss_points)?;
+        let points = model
+            .mesh
+            .elements
+            .iter()
+            .flat_map(|el| element_points(&model.meridian, el, &quad))
+            .collect();
+        Ok(Self {
+            model,
+            points,
+            band: Band::zeros(
+                if storage == TangentStorage::Band {
+                    nr
+                } else {
+                    0
+                },
+                hb,
+            ),
+            r,
+            pressure,
+            omega,
+            storage,
+            f_int: vec![0.0; nd],
+            f_ext: vec![0.0; nd],
+            dense: Vec::new(),
+        })
+    }
+
+    /// Reduced residual and load norm at reduced dof `y`, load factor `lambda`; with `tangent`
+    /// also the reduced tangent, kept for [`NewtonSystem::solve`].
+    fn state(
+        &mut self,
+        y: &[f64],
+        lambda: f64,
+        tangent: bool,
+    ) -> Result<(Vec<f64>, f64), CoreError> {
+        let r = &self.r;
+        match self.storage {
+            #[cfg(test)]
+            TangentStorage::Dense => {
+                let (res, load, kt) = self.model.nonlinear_reduced_state(
+                    r,
+                    y,
+                    lambda,
+                    self.pressure,
+                    self.omega,
+                    tangent,
+                )?;
+                if tangent {
+                    self.dense = kt;
+                }
+                Ok((res, load))
+            }
+            TangentStorage::Band => {
+                let d = r.red.expand(y);
+                self.model.assemble_nonlinear_band(
+                    &r.red,
+                    &self.points,
+                    &d,
+                    lambda,
+                    self.pressure,
+                    self.omega,
+                    &mut self.f_int,
+                    &mut self.f_ext,
+                    tangent.then_some(&mut self.band),
+                );
+                let fe = r.red.reduce_vector(&self.f_ext);
+                let mut res = r.red.reduce_vector(&self.f_int);
+                let my: f64 = r.m.iter().zip(y).map(|(a, b)| a * b).sum();
+                for (i, ri) in res.iter_mut().enumerate() {
+                    *ri -= lambda * fe[i];
+                    if !r.cm.is_empty() {
+                        *ri += r.cm[i] * my;
+                    }
+                }
+                if tangent && !r.cm.is_empty() {
+                    let nr = res.len();
+                    self.dense = self.band.to_dense_row_major();
+                    for (i, row) in self.dense.chunks_exact_mut(nr).enumerate() {
+                        for (kij, mj) in row.iter_mut().zip(&r.m) {
+                            *kij += r.cm[i] * mj;
+                        }
+                    }
+                }
+                Ok((res, lambda * norm(&fe)))
+            }
+        }
+    }
+
+    /// `res` <- K^-1 res with the tangent of the last `state(.., true)` (consumed: the
+    /// factorisation overwrites it); the index of the first non-positive pivot on failure
+    /// ([`solve_positive_pivots`]).
+    fn solve(&mut self, res: &mut [f64]) -> Result<(), usize> {
+        if self.storage == TangentStorage::Band && self.r.cm.is_empty() {
+            self.band.solve_positive_pivots(res)
+        } else {
+            solve_positive_pivots(&mut self.dense, res)
+        }
+    }
+}
+
+/// Newton iterations of one load increment from `y` (updated in place) to load factor
+/// `lambda`: the record, or why it failed and the last residual norm.
+///
+/// The tangent is skipped where the iterate can only pass the convergence test or stop (the
+/// previous step already meets its tolerance, so only the residual decides); if the test
+/// then fails after all, the state is evaluated again with the tangent (the same residual
+/// bits). This saves one tangent per increment and changes nothing else.
+#[allow(clippy::type_complexity)]
+fn newton_increment(
+    w: &mut NewtonSystem,
+    y: &mut [f64],
+    lambda: f64,
+    opts: &NewtonOptions,
+) -> Result<Result<IncrementRecord, (String, f64)>, CoreError> {
+    let mut rec = IncrementRecord {
+        load_factor: lambda,
+        iterations: 0,
+        residuals: Vec::new(),
+        load_norm: 0.0,
+    };
+    let mut last_step = f64::INFINITY;
+    loop {
+        let yn = norm(y);
+        let step_converged = last_step <= opts.tol * yn;
+        let (mut res, load) = w.state(y, lambda, !step_converged)?;
+        let rn = norm(&res);
+        rec.residuals.push(rn);
+        rec.load_norm = load;
+        if !rn.is_finite() {
+            return Ok(Err(("non-finite residual".into(), rn)));
+        }
+        if rn <= opts.tol * load && (rn == 0.0 || step_converged) {
+            return Ok(Ok(rec));
+        }
+        if rn > 1e2 * rec.residuals[0] {
+            return Ok(Err((
+                format!(
+                    "residual growing ({rn:.3e} from {:.3e} at the start of the increment)",
+                    rec.residuals[0]
+                ),
+                rn,
+            )));
+        }
+        if rec.iterations >= opts.max_iterations {
+            return Ok(Err((
+                format!(
+                    "{} iterations reached at load factor {lambda:.6}",
+                    opts.max_iterations
+                ),
+                rn,
+            )));
+        }
+        if step_converged {
+            res = w.state(y, lambda, true)?.0;
+        }
+        if let Err(k) = w.solve(&mut res) {
+            return Ok(Err((
+                format!("non-positive pivot {k} of the reduced tangent at load factor {lambda:.6}"),
+                rn,
+            )));
+        }
+        for (a, b) in y.iter_mut().zip(&res) {
+            *a -= b;
+        }
+        last_step = norm(&res);
+        rec.iterations += 1;
     }
 }
 

@@ -5,13 +5,13 @@
 //!
 //! Units: E = 1, rho = 1, R = 1.
 
-use super::constraints::BoundaryCondition;
+use super::constraints::{BoundaryCondition, Dof, DofRef, LinearConstraint};
 use super::element::{Family, ELEMENT_DOF};
 use super::geometry::{Meridian, Segment};
 use super::laminate::Wall;
 use super::mesh::{MeshElement, SegmentMesh};
 use super::model::ShellModel;
-use super::nonlinear::{element_nonlinear, NewtonOptions, Scheme};
+use super::nonlinear::{element_nonlinear, NewtonOptions, Scheme, TangentStorage};
 use super::prestress::PrestressTerms;
 use super::quadrature::GaussLegendre;
 use crate::eigen::EigenOptions;
@@ -568,4 +568,421 @@ fn rotation_and_pressure_together() {
     let rel = diff(&nl.displacement, &lin) / norm(&lin);
     eprintln!("small pressure + rotation: nonlinear vs linear {rel:.2e}");
     assert!(rel < 1e-2);
+}
+
+/// A tire-like section (SI units): two sidewall arcs about (0.24, 0) of radius 0.07 and a
+/// flatter crown arc (radius ~0.104) between them, kinked at both joints, `per_segment`
+/// elements each, fixed at both beads; rubber-like isotropic wall 5 mm thick.
+fn tire_like(per_segment: usize, constraints: Vec<LinearConstraint>) -> ShellModel {
+    let (c0, rs) = ([0.24, 0.0], 0.07);
+    let at = |deg: f64| {
+        let a = deg.to_radians();
+        [c0[0] + rs * a.cos(), c0[1] + rs * a.sin()]
+    };
+    let (a, b, c, d) = (at(-146.0), at(-40.0), at(40.0), at(146.0));
+    let m = Meridian::new(vec![
+        Segment::arc(a, b, c0, true),
+        Segment::arc(b, c, [0.20, 0.0], true),
+        Segment::arc(c, d, c0, true),
+    ])
+    .unwrap();
+    let wall = Wall::isotropic(5.0e8, 0.45, 0.005, 1200.0).unwrap();
+    let last = 3 * per_segment + 2;
+    ShellModel::new(
+        m,
+        vec![wall; 3],
+        &[SegmentMesh::uniform(per_segment); 3],
+        vec![
+            BoundaryCondition::new(0, &["fixed"]).unwrap(),
+            BoundaryCondition::new(last, &["fixed"]).unwrap(),
+        ],
+        constraints,
+    )
+    .unwrap()
+}
+
+/// Best-of-30 wall time of one `nonlinear_static` (pure Rust) on the reference tire (2
+/// increments, as `Tire.modes`) and on tire-like sections of 18 to 60 elements at 2 bar, with
+/// the relative residual histories (where the Newton iterations go).
+#[test]
+#[ignore = "timing: cargo test --release --lib time_nonlinear_static -- --ignored --nocapture"]
+fn time_nonlinear_static() {
+    let tire = reference_tire();
+    assert_eq!(tire.mesh.n_nodes(), 33);
+    let cases = [
+        ("reference tire", tire, 206_700.0, 2),
+        ("tire-like 18 el.", tire_like(6, vec![]), 2e5, 1),
+        ("tire-like 30 el.", tire_like(10, vec![]), 2e5, 1),
+        ("tire-like 60 el.", tire_like(20, vec![]), 2e5, 1),
+    ];
+    for (name, model, p, increments) in cases {
+        let opts = NewtonOptions {
+            increments,
+            ..Default::default()
+        };
+        let eq = model.nonlinear_static(p, 0.0, &opts).unwrap();
+        let nred = model.equilibrium_reduction().unwrap().n_reduced();
+        let mut best = f64::INFINITY;
+        for _ in 0..30 {
+            let t = std::time::Instant::now();
+            std::hint::black_box(model.nonlinear_static(p, 0.0, &opts).unwrap());
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        eprintln!(
+            "{name}, {nred} reduced dof: best {:.3} ms, iterations {:?}",
+            best * 1e3,
+            eq.history.iter().map(|r| r.iterations).collect::<Vec<_>>()
+        );
+        for rec in &eq.history {
+            let rho: Vec<String> = rec
+                .residuals
+                .iter()
+                .map(|r| format!("{:.1e}", r / rec.load_norm))
+                .collect();
+            eprintln!("  lambda {}: relative residuals {rho:?}", rec.load_factor);
+        }
+    }
+}
+
+/// The reference P185/80R13 tire-wheel unit of `python/tirefe/data/p185_80r13.toml` as
+/// `Tire.shell_model()` builds it (full section, fixed wheel: the two wheel plates unloaded and
+/// held at the hub), its [A], [B], [D] and geometry copied from Python so that the Rust timing
+/// and regression tests see the real problem (laminated walls with coupling, 12 segments).
+fn reference_tire() -> ShellModel {
+    use super::laminate::MassMoments;
+    let wall = |a, b, d, m: [f64; 3]| {
+        Wall::from_abd(
+            a,
+            b,
+            d,
+            MassMoments {
+                i0: m[0],
+                i1: m[1],
+                i2: m[2],
+            },
+        )
+        .unwrap()
+    };
+    let walls = [
+        wall(
+            [
+                [1392178377.5760894, 417653513.2728268, 0.0],
+                [417653513.2728268, 1392178377.5760894, 0.0],
+                [0.0, 0.0, 487262432.1516313],
+            ],
+            [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]],
+            [
+                [4345.557497194649, 1303.6672491583947, 0.0],
+                [1303.6672491583947, 4345.557497194649, 0.0],
+                [0.0, 0.0, 1520.9451240181272],
+            ],
+            [48.04360502519224, 0.0, 0.00014996371971599023],
+        ),
+        wall(
+            [
+                [2466828.2025178443, 61063.10486909077, 0.0],
+                [61063.10486909077, 125889.61422701777, 0.0],
+                [0.0, 0.0, 32531.073825503354],
+            ],
+            [
+                [-3579.0421458612514, -32.206579925033736, 0.0],
+                [-32.206579925033736, -67.63426342501148, 0.0],
+                [0.0, 0.0, -17.89057046979867],
+            ],
+            [
+                [16.09204943466734, 0.24440655210431894, 0.0],
+                [0.24440655210431894, 0.5072507831211609, 0.0],
+                [0.0, 0.0, 0.13220649647651006],
+            ],
+            [11.3608, -0.0006027000000000029, 8.751550933333331e-05],
+        ),
+        wall(
+            [
+                [1595203.5365120939, 16527.923314490574, 0.0],
+                [16527.923314490574, 34577.81098487591, 0.0],
+                [0.0, 0.0, 9103.489932885906],
+            ],
+            [
+                [-1180.7097980611331, -4.70644386762869, 0.0],
+                [-4.70644386762869, -10.240503915719705, 0.0],
+                [0.0, 0.0, -2.8259395973154353],
+            ],
+            [
+                [1.359567017840225, 0.029223932269327874, 0.0],
+                [0.029223932269327874, 0.06034610133881629, 0.0],
+                [0.0, 0.0, 0.015626474161073826],
+            ],
+            [6.1172, -0.00017789999999999993, 1.4162235666666665e-05],
+        ),
+        wall(
+            [
+                [1611653.0693453613, 24588.19440279166, 0.0],
+                [24588.19440279166, 51027.34381814345, 0.0],
+                [0.0, 0.0, 13298.120805369126],
+            ],
+            [
+                [-3139.347723109725, -8.036765170894551, 0.0],
+                [-8.036765170894551, -18.09627205528939, 0.0],
+                [0.0, 0.0, -5.186845637583891],
+            ],
+            [
+                [6.904902002165577, 0.11633185416975414, 0.0],
+                [0.11633185416975414, 0.2410301541643577, 0.0],
+                [0.0, 0.0, 0.06268454183445189],
+            ],
+            [
+                9.017199999999999,
+                -0.0002643999999999997,
+                4.5690777333333326e-05,
+            ],
+        ),
+        wall(
+            [
+                [2447901.5014015255, 6130278.549850423, 0.0],
+                [6130278.549850423, 46069077.44499395, 0.0],
+                [0.0, 0.0, 6113677.52198042],
+            ],
+            [
+                [-10201.594776676646, -18337.47044486736, 0.0],
+                [-18337.47044486736, -138099.93372895216, 0.0],
+                [0.0, 0.0, -18314.21510285401],
+            ],
+            [
+                [46.74249468422886, 57.48866534699733, 0.0],
+                [57.48866534699733, 430.5473176468779, 0.0],
+                [0.0, 0.0, 57.210428846761324],
+            ],
+            [
+                14.885199999999998,
+                -0.015152279999999994,
+                0.00024067334933333323,
+            ],
+        ),
+    ];
+    let segments = vec![
+        Segment::line([0.019, -0.076], [0.1715, -0.076]),
+        Segment::arc(
+            [0.1715, -0.076],
+            [0.20500006000495244, -0.08650395580355477],
+            [0.23200004395995258, 0.058279082605633276],
+            true,
+        ),
+        Segment::arc(
+            [0.20500006000495244, -0.08650395580355477],
+            [0.2651000148036901, -0.08523230814336061],
+            [0.23200004395995258, 0.058279082605633276],
+            true,
+        ),
+        Segment::arc(
+            [0.2651000148036901, -0.08523230814336061],
+            [0.2918498, -0.0762911],
+            [0.23200004395995258, 0.058279082605633276],
+            true,
+        ),
+        Segment::arc(
+            [0.2918498, -0.0762911],
+            [0.3049388, -0.06],
+            [0.28257402706361506, -0.05543483356806214],
+            true,
+        ),
+        Segment::arc(
+            [0.3049388, -0.06],
+            [0.311, -0.0],
+            [0.01099850314789097, -0.0],
+            true,
+        ),
+        Segment::arc(
+            [0.311, 0.0],
+            [0.3049388, 0.06],
+            [0.01099850314789097, 0.0],
+            true,
+        ),
+        Segment::arc(
+            [0.3049388, 0.06],
+            [0.2918498, 0.0762911],
+            [0.28257402706361506, 0.05543483356806214],
+            true,
+        ),
+        Segment::arc(
+            [0.2918498, 0.0762911],
+            [0.2651000148036901, 0.08523230814336061],
+            [0.23200004395995258, -0.058279082605633276],
+            true,
+        ),
+        Segment::arc(
+            [0.2651000148036901, 0.08523230814336061],
+            [0.20500006000495244, 0.08650395580355477],
+            [0.23200004395995258, -0.058279082605633276],
+            true,
+        ),
+        Segment::arc(
+            [0.20500006000495244, 0.08650395580355477],
+            [0.1715, 0.076],
+            [0.23200004395995258, -0.058279082605633276],
+            true,
+        ),
+        Segment::line([0.1715, 0.076], [0.019, 0.076]),
+    ];
+    let zone_wall = [0, 1, 2, 3, 3, 4, 4, 3, 3, 2, 1, 0];
+    let elements = [1, 2, 3, 1, 1, 3, 3, 1, 1, 3, 2, 1];
+    let last = elements.iter().sum::<usize>() + 10;
+    let held = ["w", "u", "v", "beta"];
+    ShellModel::new(
+        Meridian::new(segments).unwrap(),
+        zone_wall.iter().map(|&i| walls[i]).collect(),
+        &elements.map(SegmentMesh::uniform),
+        vec![
+            BoundaryCondition::new(0, &held).unwrap(),
+            BoundaryCondition::new(last, &held).unwrap(),
+        ],
+        vec![],
+    )
+    .unwrap()
+    .with_loaded_zones((0..12).map(|i| i != 0 && i != 11).collect())
+    .unwrap()
+}
+
+/// Band and dense tangents (`TangentStorage`) on one problem: displacements to `tol`
+/// relative (max norm against the largest entry) and identical histories (load factors and
+/// iteration counts), or the same error. Returns the equilibrium and the difference.
+fn band_matches_dense(
+    model: &ShellModel,
+    p: f64,
+    om: f64,
+    opts: &NewtonOptions,
+    tol: f64,
+) -> Result<(super::nonlinear::Equilibrium, f64), CoreError> {
+    let band = model.nonlinear_static_with(p, om, opts, TangentStorage::Band);
+    let dense = model.nonlinear_static_with(p, om, opts, TangentStorage::Dense);
+    let (band, dense) = match (band, dense) {
+        (Ok(b), Ok(d)) => (b, d),
+        (Err(b), Err(d)) => {
+            assert_eq!(b.to_string(), d.to_string());
+            return Err(b);
+        }
+        (b, d) => panic!("band {b:?} vs dense {d:?}"),
+    };
+    let steps = |e: &super::nonlinear::Equilibrium| -> Vec<(f64, usize)> {
+        e.history
+            .iter()
+            .map(|r| (r.load_factor, r.iterations))
+            .collect()
+    };
+    assert_eq!(steps(&band), steps(&dense));
+    let big = dense
+        .displacement
+        .iter()
+        .fold(0.0_f64, |a, v| a.max(v.abs()));
+    let worst = band
+        .displacement
+        .iter()
+        .zip(&dense.displacement)
+        .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()))
+        / big;
+    assert!(worst <= tol, "band vs dense: {worst:e}");
+    Ok((band, worst))
+}
+
+#[test]
+fn band_tangent_matches_dense_tangent() {
+    // The band assembly and LU of the reduced tangent against the former dense path
+    // (TangentStorage::Dense: full dense K_T, K_ext, dense T^T K T and LU): the same iterates
+    // up to round-off, so the same histories and displacements to 1e-10 (measured below).
+    let mut report = Vec::new();
+    // (a) Held axially, kinked three-arc tire-like section, with a tie between the two
+    // sidewalls (u of node 4 = -u of its mirror node: a distant constraint, so a wide band).
+    let per = 8;
+    let last = 3 * per + 2;
+    let tie = LinearConstraint {
+        slave: DofRef::new(4, Dof::U),
+        masters: vec![(DofRef::new(last - 4, Dof::U), -1.0)],
+    };
+    let model = tire_like(per, vec![tie]);
+    let hb = super::band_assembly::reduced_half_bandwidth(
+        &model.equilibrium_reduction().unwrap(),
+        &model.mesh,
+    );
+    assert!(hb > 50, "{hb}");
+    for (p, om, inc) in [(2e5, 0.0, 1), (2e5, 150.0, 3)] {
+        let opts = NewtonOptions {
+            increments: inc,
+            ..Default::default()
+        };
+        let (eq, e) = band_matches_dense(&model, p, om, &opts, 1e-10).unwrap();
+        report.push(("tied tire-like", e, eq.history.len()));
+    }
+    // The self-correcting scheme on the same model.
+    let opts = NewtonOptions {
+        increments: 8,
+        scheme: Scheme::SelfCorrecting,
+        ..Default::default()
+    };
+    let (_, e) = band_matches_dense(&model, 2e5, 0.0, &opts, 1e-10).unwrap();
+    report.push(("self-correcting", e, 8));
+    // (b) Step cutbacks: the clamped torus arc at p R0/(E h) = 0.01 in one step has an
+    // indefinite first tangent (see `newton_converges_quadratically`); the failed steps are
+    // halved until they pass.
+    let arc = clamped_torus_arc(40, 0.01);
+    let opts = NewtonOptions {
+        increments: 1,
+        cutbacks: 8,
+        ..Default::default()
+    };
+    let (eq, e) = band_matches_dense(&arc, 0.01 * 0.01 / 0.3, 0.0, &opts, 1e-10).unwrap();
+    assert!(eq.history[0].load_factor < 1.0, "{:?}", eq.history);
+    report.push(("cutbacks", e, eq.history.len()));
+    // (c) The reference tire (laminated walls with coupling, 12 segments, unloaded plates).
+    let (eq, e) = band_matches_dense(
+        &reference_tire(),
+        206_700.0,
+        0.0,
+        &NewtonOptions {
+            increments: 2,
+            ..Default::default()
+        },
+        1e-10,
+    )
+    .unwrap();
+    assert_eq!(
+        eq.history.iter().map(|r| r.iterations).collect::<Vec<_>>(),
+        [9, 6]
+    );
+    report.push(("reference tire", e, 2));
+    // A loose tolerance (0.3, 3 increments) under which a step meets its test before the
+    // residual does, so the residual-only evaluation is followed by one with the tangent.
+    let opts = NewtonOptions {
+        increments: 3,
+        tol: 0.3,
+        ..Default::default()
+    };
+    let (_, e) = band_matches_dense(&reference_tire(), 206_700.0, 0.0, &opts, 1e-10).unwrap();
+    report.push(("loose tolerance", e, 3));
+    // (d) An axially free shell (the rank-one term: dense LU of the band-assembled tangent).
+    let (_, e) = band_matches_dense(
+        &sphere(40, 0.01),
+        0.2 * 0.01,
+        0.0,
+        &NewtonOptions {
+            increments: 4,
+            ..Default::default()
+        },
+        1e-10,
+    )
+    .unwrap();
+    report.push(("free sphere", e, 4));
+    // (e) A failing pivot: the same error (index, message, load factor, residual).
+    let thin = clamped_torus_arc(20, 0.002);
+    let opts = NewtonOptions {
+        increments: 2,
+        ..Default::default()
+    };
+    match band_matches_dense(&thin, 1e3 * 0.002 / 0.3, 0.0, &opts, 1e-10) {
+        Err(e @ CoreError::NotConverged { .. }) => {
+            assert!(e.to_string().contains("pivot"), "{e}");
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+    eprintln!(
+        "band vs dense tangent (case, max rel. displacement difference, increments): {report:?}"
+    );
 }
