@@ -307,6 +307,20 @@ pub fn element_matrices(
     quad: &GaussLegendre,
     rotary_inertia: bool,
 ) -> ElementMatrices {
+    element_matrices_with(meridian, el, wall, h, quad, rotary_inertia, true)
+}
+
+/// [`element_matrices`], with the stiffness left zero when `stiffness` is false (for callers
+/// that replace it, e.g. by the stiffness about a deformed state: the mass is the same bits).
+pub(super) fn element_matrices_with(
+    meridian: &Meridian,
+    el: &MeshElement,
+    wall: &Wall,
+    h: Harmonic,
+    quad: &GaussLegendre,
+    rotary_inertia: bool,
+    stiffness: bool,
+) -> ElementMatrices {
     let (len, k1) = element_frame(meridian, el);
     let mask = element_mask(h);
     let n = h.family.signed_n(h.n);
@@ -330,26 +344,18 @@ pub fn element_matrices(
         let p = meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
         let f = field_rows(xi, len, k1, &mask);
         let st = strains(&p, n, &f);
-        let b = [
-            st.membrane[0],
-            st.membrane[1],
-            st.membrane[2],
-            st.bending[0],
-            st.bending[1],
-            st.bending[2],
-        ];
         let dv = wq * len * p.r * fac;
-        // K += B^T (dv C B): rank-6 update, the inner loop over 12 contiguous entries (it
-        // vectorises; the former per-term symmetric outer products did not).
-        let mut cb = [Row::ZERO; 6];
-        for (ci, cbi) in c.iter().zip(cb.iter_mut()) {
-            for (&cij, bj) in ci.iter().zip(&b) {
-                if cij != 0.0 {
-                    *cbi = *cbi + *bj * (cij * dv);
-                }
-            }
+        if stiffness {
+            let b = [
+                st.membrane[0],
+                st.membrane[1],
+                st.membrane[2],
+                st.bending[0],
+                st.bending[1],
+                st.bending[2],
+            ];
+            add_strain_stiffness(&mut k, &c, &b, dv);
         }
-        add_rank(&mut k, &b, &cb);
         let rows = [f.w[0], f.u[0], f.v[0], st.phi_s, st.phi_th];
         let mut dm = [Row::ZERO; 5];
         for (cmi, dmi) in cm.iter().zip(dm.iter_mut()).take(nm) {
@@ -365,6 +371,21 @@ pub fn element_matrices(
     mirror(&mut k);
     mirror(&mut m);
     ElementMatrices { k, m }
+}
+
+/// K += B^T (dv C B) for the strain rows B of one Gauss point: a rank-6 update whose inner
+/// loop runs over 12 contiguous entries (it vectorises; per-term symmetric outer products did
+/// not). Shared by every stiffness of this form, so they agree bit for bit where equal.
+pub(super) fn add_strain_stiffness(k: &mut Matrix12, c: &[[f64; 6]; 6], b: &[Row; 6], dv: f64) {
+    let mut cb = [Row::ZERO; 6];
+    for (ci, cbi) in c.iter().zip(cb.iter_mut()) {
+        for (&cij, bj) in ci.iter().zip(b) {
+            if cij != 0.0 {
+                *cbi = *cbi + *bj * (cij * dv);
+            }
+        }
+    }
+    add_rank(k, b, &cb);
 }
 
 /// a += sum_r x_r^T y_r (the upper triangle is what [`mirror`] keeps; the full rows are

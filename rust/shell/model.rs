@@ -8,8 +8,8 @@ use super::assembly::{
 use super::band_assembly::{reduced_half_bandwidth, symmetrise, ReducedBand};
 use super::constraints::{BoundaryCondition, ConstraintRow, Dof, LinearConstraint, Reduction};
 use super::element::{
-    element_mask, element_matrices, field_rows, ElementMatrices, ElementOptions, Family, Harmonic,
-    ELEMENT_DOF, NODE_DOF,
+    element_mask, element_matrices_with, field_rows, ElementMatrices, ElementOptions, Family,
+    Harmonic, ELEMENT_DOF, NODE_DOF,
 };
 use super::geometry::{Meridian, MeridianPoint};
 use super::laminate::Wall;
@@ -424,7 +424,7 @@ impl ShellModel {
     ) -> Result<Modes, CoreError> {
         let h = Harmonic { n, family };
         let red = self.reduction_for_modes(h, k)?;
-        let (kb, mb) = self.assemble_reduced_band(h, &red, |_, _, _| Ok(()))?;
+        let (kb, mb) = self.assemble_reduced_band(h, &red, true, |_, _, _| Ok(()))?;
         self.modes_of_band(h, &red, &kb, &mb, k, solver)
     }
 
@@ -449,11 +449,13 @@ impl ShellModel {
     /// storage ([`super::band_assembly`]). `element(ie, el, em)` may change each element's
     /// matrices first (add prestress terms, replace K by the deformed stiffness, read M); the
     /// stiffness is then symmetrised (its antisymmetric part, e.g. of the follower-pressure
-    /// stiffness at a free edge, is dropped as in [`ShellModel::modes_prestressed`]).
+    /// stiffness at a free edge, is dropped as in [`ShellModel::modes_prestressed`]). With
+    /// `linear_stiffness` false the element stiffness starts at zero (for a caller replacing it).
     pub(super) fn assemble_reduced_band(
         &self,
         h: Harmonic,
         red: &Reduction,
+        linear_stiffness: bool,
         mut element: impl FnMut(usize, &MeshElement, &mut ElementMatrices) -> Result<(), CoreError>,
     ) -> Result<(SymBand, SymBand), CoreError> {
         check_walls(&self.meridian, &self.zones)?;
@@ -462,13 +464,14 @@ impl ShellModel {
         let mut kb = ReducedBand::new(red, hb);
         let mut mb = ReducedBand::new(red, hb);
         for (ie, el) in self.mesh.elements.iter().enumerate() {
-            let mut em = element_matrices(
+            let mut em = element_matrices_with(
                 &self.meridian,
                 el,
                 &self.zones[el.zone],
                 h,
                 &quad,
                 self.options.rotary_inertia,
+                linear_stiffness,
             );
             element(ie, el, &mut em)?;
             symmetrise(&mut em.k);
@@ -486,7 +489,7 @@ impl ShellModel {
         h: Harmonic,
     ) -> Result<(SymBand, SymBand, Reduction), CoreError> {
         let red = self.reduction(h)?;
-        let (kb, mb) = self.assemble_reduced_band(h, &red, |_, _, _| Ok(()))?;
+        let (kb, mb) = self.assemble_reduced_band(h, &red, true, |_, _, _| Ok(()))?;
         Ok((kb, mb, red))
     }
 
@@ -736,7 +739,7 @@ impl ShellModel {
         }
         // K in band storage and, for the free shell, M t accumulated element by element.
         let mut mfull = vec![0.0; if free_axially { t.len() } else { 0 }];
-        let (kb, _) = self.assemble_reduced_band(h, &red, |_, el, em| {
+        let (kb, _) = self.assemble_reduced_band(h, &red, true, |_, el, em| {
             if free_axially {
                 let dofs = element_dofs(el.nodes);
                 for (a, &ga) in dofs.iter().enumerate() {
@@ -899,7 +902,7 @@ impl ShellModel {
         let gp = self.options.gauss_points;
         prestress.check(&self.mesh, gp)?;
         let quad = GaussLegendre::new(gp)?;
-        self.assemble_reduced_band(h, red, |ie, el, em| {
+        self.assemble_reduced_band(h, red, true, |ie, el, em| {
             let mut add = |ke: &[[f64; ELEMENT_DOF]; ELEMENT_DOF]| {
                 for (a, b) in em.k.iter_mut().zip(ke) {
                     for (x, y) in a.iter_mut().zip(b) {

@@ -1091,15 +1091,7 @@ pub fn element_deformed_stiffness(
         ];
         let dv = wq * len * p.r * fac;
         // The kernel of `element_matrices` (so at q0 = 0 the two agree bit for bit).
-        let mut cb = [Row::ZERO; 6];
-        for (ci, cbi) in c.iter().zip(cb.iter_mut()) {
-            for (&cij, bj) in ci.iter().zip(&bt) {
-                if cij != 0.0 {
-                    *cbi = *cbi + *bj * (cij * dv);
-                }
-            }
-        }
-        super::element::add_rank(&mut km, &bt, &cb);
+        super::element::add_strain_stiffness(&mut km, &c, &bt, dv);
         if pressure != 0.0 {
             let cp = -pressure * dv;
             let (a, b) = (1.0 + e_s0, phi0);
@@ -1158,7 +1150,8 @@ impl ShellModel {
         prestress.check(&self.mesh, gp)?;
         let quad = GaussLegendre::new(gp)?;
         // K_sigma + K_Omega per element, then the deformed stiffness in place of the linear K.
-        let (kb, mb) = self.assemble_reduced_band(h, &red, |ie, el, em| {
+        // The linear K is not computed: the deformed stiffness replaces it.
+        let (kb, mb) = self.assemble_reduced_band(h, &red, false, |ie, el, em| {
             let res = &prestress.resultants[ie * gp..(ie + 1) * gp];
             let dofs = element_dofs(el.nodes);
             let q0: [f64; ELEMENT_DOF] = dofs.map(|i| prestress.displacement[i]);
