@@ -566,3 +566,24 @@ def test_free_spline_shell_keeps_its_rigid_body_modes():
         ratios.append(max(f[n0, 0] / f[n0, 1], *(f[n1, :2] / f[n1, 2])))
     assert ratios[2] < 7e-4, ratios
     assert ratios[0] / ratios[1] > 3 and ratios[1] / ratios[2] > 3, ratios
+
+
+def test_built_model_is_kept_between_solves_and_survives_pickling():
+    """The core model is built on the first solve and reused (a second solve is the same bits);
+    pickling drops that cache and the copy solves to the same bits; models compare by value."""
+    import pickle
+
+    wall = Wall.isotropic(5e8, 0.45, 0.005, 1200.0)
+    model = ShellModel(
+        [Arc((0.22, 0.06), (0.22, -0.06), (0.24, 0.0))], wall, 10, bcs={0: "fixed", -1: "fixed"}
+    )
+    first = model.modes(4, k=5)
+    assert "_compiled_core" in model.__dict__
+    again = model.modes(4, k=5)
+    np.testing.assert_array_equal(first.eigenvalues, again.eigenvalues)
+    copy = pickle.loads(pickle.dumps(model))
+    assert "_compiled_core" not in copy.__dict__
+    assert copy == model and hash(wall) == hash(Wall.isotropic(5e8, 0.45, 0.005, 1200.0))
+    np.testing.assert_array_equal(copy.modes(4, k=5).eigenvalues, first.eigenvalues)
+    with pytest.raises(ValueError, match="read-only"):
+        first.node_s[0] = 1.0  # shared by every result of the model

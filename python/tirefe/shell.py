@@ -220,7 +220,7 @@ class Ply:
         )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Wall:
     """A shell wall: ``A`` (N/m), ``B`` (N), ``D`` (N m), 3x3 in the order (s, theta, s-theta)
     with engineering shear, and the mass moments ``I0`` (kg/m^2), ``I1`` (kg/m), ``I2`` (kg)
@@ -293,6 +293,17 @@ class Wall:
 
     def _spec(self) -> tuple[list[list[float]], list[list[float]], list[list[float]], list[float]]:
         return (self.A.tolist(), self.B.tolist(), self.D.tolist(), [self.I0, self.I1, self.I2])
+
+    def _key(self) -> tuple[Any, ...]:
+        a, b, d, mass = self._spec()
+        return (*(tuple(map(tuple, m)) for m in (a, b, d)), *mass)
+
+    def __eq__(self, other: object) -> bool:
+        # By value (the generated __eq__ would compare the arrays elementwise and fail).
+        return isinstance(other, Wall) and self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
 
 
 @dataclass(frozen=True)
