@@ -11,6 +11,7 @@
 
 use faer::{Mat, MatRef};
 
+use super::kernels::{axpy_dot, axpy_neg, dot};
 use crate::error::CoreError;
 
 /// Relative asymmetry above which a dense input is rejected (the tolerance of
@@ -252,13 +253,15 @@ impl SymBand {
             let kn = self.b.min(n - 1 - j);
             let col = &self.data[j * w..j * w + kn + 1];
             let xj = x[j];
-            let mut acc = col[0] * xj;
-            let (ys, xs) = (&mut y[j + 1..j + 1 + kn], &x[j + 1..j + 1 + kn]);
-            for ((yi, &xi), &a) in ys.iter_mut().zip(xs).zip(&col[1..]) {
-                *yi += a * xj;
-                acc += a * xi;
-            }
-            y[j] += acc;
+            // Column j below the diagonal: y[j+1..] += A(j+1.., j) x_j, and the row part
+            // A(j, j+1..) x[j+1..] into y_j (independent partial sums).
+            let acc = axpy_dot(
+                &mut y[j + 1..j + 1 + kn],
+                xj,
+                &col[1..],
+                &x[j + 1..j + 1 + kn],
+            );
+            y[j] += col[0] * xj + acc;
         }
     }
 
@@ -296,7 +299,9 @@ impl SymBand {
     pub fn try_cholesky(&self) -> Result<BandCholesky, usize> {
         let mut l = self.clone();
         factor_in_place(&mut l)?;
-        Ok(BandCholesky { l })
+        let w = l.b + 1;
+        let rdiag = (0..l.n).map(|j| 1.0 / l.data[j * w]).collect();
+        Ok(BandCholesky { l, rdiag })
     }
 }
 
@@ -388,6 +393,9 @@ fn factor_in_place(a: &mut SymBand) -> Result<(), usize> {
 #[derive(Debug, Clone)]
 pub struct BandCholesky {
     l: SymBand,
+    /// 1 / L(j, j): the solves multiply instead of dividing (a division's latency is on their
+    /// critical path).
+    rdiag: Vec<f64>,
 }
 
 impl BandCholesky {
@@ -399,6 +407,17 @@ impl BandCholesky {
     /// Half-bandwidth of L (that of the factored matrix).
     pub fn half_bandwidth(&self) -> usize {
         self.l.b
+    }
+
+    /// The factor's band in lower band storage (column j at `[j (b + 1), (j + 1) (b + 1))`,
+    /// L(j, j) first; the slots past the last row are zero).
+    pub(crate) fn band(&self) -> &[f64] {
+        &self.l.data
+    }
+
+    /// The reciprocal diagonal 1 / L(j, j).
+    pub(crate) fn reciprocal_diagonal(&self) -> &[f64] {
+        &self.rdiag
     }
 
     /// L as a dense lower-triangular matrix.
@@ -421,11 +440,9 @@ impl BandCholesky {
         for j in 0..n {
             let kn = self.l.b.min(n - 1 - j);
             let col = &data[j * w..j * w + kn + 1];
-            let xj = x[j] / col[0];
+            let xj = x[j] * self.rdiag[j];
             x[j] = xj;
-            for (xi, &l) in x[j + 1..j + 1 + kn].iter_mut().zip(&col[1..]) {
-                *xi -= l * xj;
-            }
+            axpy_neg(&mut x[j + 1..j + 1 + kn], xj, &col[1..]);
         }
     }
 
@@ -435,14 +452,20 @@ impl BandCholesky {
         assert_eq!(x.len(), n, "vector length differs from the order");
         let w = self.l.b + 1;
         let data = &self.l.data;
+        // The newest x_{j+1} (carried in a register) enters last, so the dot product over the
+        // older entries (in independent partial sums) is off the critical path.
+        let mut newest = 0.0;
         for j in (0..n).rev() {
             let kn = self.l.b.min(n - 1 - j);
             let col = &data[j * w..j * w + kn + 1];
-            let mut s = x[j];
-            for (&xi, &l) in x[j + 1..j + 1 + kn].iter().zip(&col[1..]) {
-                s -= l * xi;
-            }
-            x[j] = s / col[0];
+            let s = if kn == 0 {
+                x[j]
+            } else {
+                let older = dot(&col[2..], &x[j + 2..j + 1 + kn]);
+                (x[j] - older) - col[1] * newest
+            };
+            newest = s * self.rdiag[j];
+            x[j] = newest;
         }
     }
 

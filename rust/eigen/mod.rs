@@ -10,9 +10,12 @@
 
 pub mod banded;
 pub mod dense;
+mod kernels;
 pub mod select;
 pub mod shift_invert;
 pub mod subset;
+#[cfg(test)]
+pub(crate) mod tire_tests;
 
 pub use banded::{BandCholesky, SymBand};
 pub use dense::{generalized_eigh, GeneralizedEigen};

@@ -10,21 +10,30 @@ use crate::error::CoreError;
 
 /// [`Method::Auto`] uses the dense solver up to this many dof and shift-invert above.
 ///
-/// Measured with the ignored test `timing_dense_vs_shift_invert` in `shift_invert.rs`
-/// (release build, 2-core machine, FE-like random pencil of stack-notes 7.2, half-bandwidth 11,
-/// 10 modes; 2026-12-15): dense / shift-invert 1.6 / 2.0 ms at 120 dof, 4.0 / 3.0 at 180,
-/// 7.1 / 4.6 at 240, 11.8 / 5.3 at 300, 249 / 25 at 1002. This random pencil has a tightly
-/// clustered low spectrum (the worst case for Lanczos: 13-55 restarts); the shell pencils
-/// converge faster.
+/// Re-measured 2026-12-15 (release build, 2-core machine, 10 modes, best of many) after the
+/// speed-ups of both solvers (the dense one is [`crate::eigen::subset::lowest_dense_subset`];
+/// the Lanczos now block size 1 with its own Rayleigh-Ritz decomposition), dense /
+/// shift-invert in ms:
 ///
-/// On the shell pencils themselves (`cargo bench --bench shell_harmonic`, the torus of
-/// benches/bench_shell.py, n = 4, 10 modes, 2026-12-15, after the subset dense solver and the
-/// Lanczos with one Rayleigh-Ritz check per restart cycle; dense / shift-invert) the crossover
-/// is near 100 dof: 0.16 / 0.30 ms at 58 dof, 0.36 / 0.46 at 94, 0.58 / 0.44 at 118,
-/// 1.5 / 0.60 at 178, 42 / 1.7 at 598. Both solvers now take lambda = sigma + 1 / mu, so the
-/// rigid-body zeros of free shells come out at round-off of |sigma| from either (an earlier
-/// Lanczos took Rayleigh quotients x^T K x, resolving them only to round-off of ||K||, which
-/// kept this threshold at 250).
+/// - the reference tire's half section refined from 75 to 135 dof (ignored test
+///   `tire_crossover` in `tire_tests.rs`, mean over n = 4, 10, 20, unloaded and inflated):
+///   0.12 / 0.19 at 75, 0.16 / 0.21 at 87, 0.21 / 0.25 at 99, 0.26 / 0.27 at 111,
+///   0.41 / 0.33 at 135 (the Lanczos 0.13-0.39 across harmonics: 0 to 3 restarts);
+/// - the torus of benches/bench_shell.py at n = 4 (`cargo bench --bench shell_harmonic`):
+///   0.089 / 0.105 at 58, 0.12 / 0.12 at 70, 0.14 / 0.13 at 76, 0.18 / 0.20 at 88,
+///   0.20 / 0.14 at 94, 0.35 / 0.18 at 118, 0.85 / 0.24 at 178, 21 / 0.75 at 598;
+/// - the tire's full section at n = 0 (96 dof, half-bandwidth 8): 0.20 / 0.13;
+/// - the FE-like random pencil of stack-notes 7.2 (`timing_dense_vs_shift_invert` in
+///   `shift_invert.rs`, dense = all pairs by faer): 1.4 / 1.2 at 120, 3.5 / 1.8 at 180,
+///   9.9 / 3.4 at 300, 200 / 13 at 1002.
+///
+/// The crossover lies between 70 (torus) and 115 dof (tire) depending on how many restarts
+/// the Lanczos needs; 100 keeps the tire's half section (75 dof, where the dense solver is
+/// also the steadier: one cost for every harmonic) dense and puts its full section (150) on
+/// the Lanczos. Both solvers take lambda = sigma + 1 / mu, so the rigid-body zeros of free
+/// shells come out at round-off of |sigma| from either (an earlier Lanczos took Rayleigh
+/// quotients x^T K x, resolving them only to round-off of ||K||, which kept this threshold
+/// at 250).
 pub const AUTO_DENSE_MAX_DOF: usize = 100;
 
 /// Which solver [`lowest_eigenpairs`] uses.

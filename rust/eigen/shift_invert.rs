@@ -14,10 +14,11 @@
 //!    Lanczos on (K - sigma M)^-1 M or the form L^T (K - sigma M)^-1 L with M = L L^T: it needs
 //!    one factorisation (the one that must exist anyway) and plain Euclidean inner products, so
 //!    orthogonalisation is ordinary Gram-Schmidt on stored vectors with no extra M products;
-//!    each application is one back solve, one band product and one forward solve, O(n b).
+//!    each application is one back solve, one band product and one forward solve, O(n b) (the
+//!    back solve and the product in one pass, `Operator::apply`).
 //!    The Euclidean orthonormality of the y carries over: X^T M X = Y^T A Y = diag(mu), so the
 //!    x come out M-orthogonal and are then M-normalised.
-//! 4. A block Lanczos (block size p, default min(count, 2)) with full re-orthogonalisation
+//! 4. A block Lanczos (block size p, default 1) with full re-orthogonalisation
 //!    (classical Gram-Schmidt applied twice, against every stored vector) and thick restart:
 //!    when the basis reaches the Krylov dimension, the best Ritz vectors are kept and the next
 //!    block is built from their residuals (which span the Lanczos continuation block in exact
@@ -26,14 +27,24 @@
 //!    (rigid-body modes, symmetric structures) usually appear through rounding, and a Sturm
 //!    check (step 6) catches the cases where they do not. A direction that deflates (the
 //!    Krylov space became invariant) is replaced by a random vector, so an invariant subspace
-//!    cannot stall the iteration. Block size 2 and Krylov dimension max(2 count + 1,
-//!    count + 20) were the fastest in a sweep over p in {1, 2, 3, 4, 6} and dimensions 20..60
-//!    on the 3000-dof FE-like pencil of the tests (p = 1 about as fast, p >= 3 slower, p = 6
-//!    two to three times slower).
+//!    cannot stall the iteration. Block size 1 and Krylov dimension max(2 count + 1,
+//!    count + 20) were the fastest in sweeps over p in {1, 2, 3, 4} and dimensions 20..60
+//!    (the ignored tests `tire_lanczos_parameters` and `block_size_elsewhere` of
+//!    `tire_tests.rs`, 10 pairs, 2026-12-15): on the 150-dof pencils of the reference tire
+//!    (full section, n = 0..30, unloaded and inflated) p = 1 took 44 operator applications
+//!    and 0.36 ms per solve on average, p = 2 58 and 0.49 ms, p = 3, 4 0.60-0.67 ms, the
+//!    dimension mattering little between 30 and 40; on the FE-like random pencils p = 1 was
+//!    as fast as p = 2 up to 300 dof and 20 % faster at 1000-3000 (36 / 43 ms at 3000).
+//!    (Block size 2 was the default while the Rayleigh-Ritz step used a full dense
+//!    decomposition.) A multiple eigenvalue then relies on rounding or on the Sturm check's
+//!    rerun with a larger block (step 6).
 //! 5. Convergence of a Ritz pair (mu, y) is ||A y - mu y|| <= max(tolerance mu, 1e-13 mu_max),
 //!    checked when the basis reaches its full size (once per restart cycle) with a cheap
 //!    estimate from the newest block and confirmed with explicitly formed Ritz vectors before
-//!    it is accepted. The converged pairs are mapped back, x = R^-T y / sqrt(mu) (M-orthonormal)
+//!    it is accepted. The Rayleigh-Ritz step decomposes the projected j x j matrix with
+//!    `subset::symmetric_eigen_largest` (Householder tridiagonalisation and implicit
+//!    QL, vectors only for the pairs kept), 1.3-1.6 times faster than faer's full
+//!    decomposition at j = 24..50 (faer's remains the fallback). The converged pairs are mapped back, x = R^-T y / sqrt(mu) (M-orthonormal)
 //!    and lambda = sigma + 1 / mu (the Ritz value is a Rayleigh quotient of A, accurate to the
 //!    square of the residual, and carries no cancellation: a rigid-body 0 comes out at
 //!    round-off of |sigma|, where a Rayleigh quotient x^T K x would give round-off of ||K||).
@@ -52,6 +63,7 @@ use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 
 use super::banded::{BandCholesky, SymBand};
+use super::kernels::{axpy_dot, dot};
 use crate::error::CoreError;
 
 /// Default shift as a fraction of the eigenvalue scale min_i K_ii / M_ii ([`default_shift`]).
@@ -87,7 +99,7 @@ pub struct ShiftInvertOptions {
     pub sigma: Option<f64>,
     /// Largest Krylov basis. `None`: max(2 count + 1, count + 20, count + 2 p), at most n.
     pub krylov_dim: Option<usize>,
-    /// Block size p. `None`: min(count, 2).
+    /// Block size p. `None`: 1 (module docs, step 4).
     pub block_size: Option<usize>,
     /// Relative Ritz residual ||A y - mu y|| / mu at which a pair counts as converged.
     pub tolerance: f64,
@@ -133,16 +145,52 @@ pub struct ShiftInvertEigen {
 }
 
 /// y -> R^-1 M R^-T y with K - sigma M = R R^T.
-struct Operator<'a> {
-    chol: &'a BandCholesky,
-    m: &'a SymBand,
+pub(crate) struct Operator<'a> {
+    pub(crate) chol: &'a BandCholesky,
+    pub(crate) m: &'a SymBand,
 }
 
 impl Operator<'_> {
-    fn apply(&self, y: &[f64], out: &mut [f64], tmp: &mut [f64]) {
+    /// out = R^-1 M R^-T y (`tmp` holds R^-T y).
+    ///
+    /// The back substitution t = R^-T y and the product M t run in one descending pass: column
+    /// j of M needs t_j.. only, all final once row j of the substitution is, so the product's
+    /// independent work fills the latency of the substitution's dependent chain (the two
+    /// separate passes each took about as long as both together do). The substitution is that
+    /// of [`BandCholesky::solve_upper_in_place`]; the product sums each entry of M t in
+    /// another order than [`SymBand::mul_vec`] (round-off only). Then the forward
+    /// substitution.
+    pub(crate) fn apply(&self, y: &[f64], out: &mut [f64], tmp: &mut [f64]) {
+        let n = y.len();
+        let (lb, rdiag) = (self.chol.band(), self.chol.reciprocal_diagonal());
+        let (b, bm) = (self.chol.half_bandwidth(), self.m.half_bandwidth());
+        let (w, wm) = (b + 1, bm + 1);
+        let md = self.m.as_slice();
         tmp.copy_from_slice(y);
-        self.chol.solve_upper_in_place(tmp);
-        self.m.mul_vec(tmp, out);
+        out.fill(0.0);
+        let mut newest = 0.0;
+        for j in (0..n).rev() {
+            let kn = b.min(n - 1 - j);
+            let s = if kn == 0 {
+                tmp[j]
+            } else {
+                let col = &lb[j * w..j * w + kn + 1];
+                let older = dot(&col[2..], &tmp[j + 2..j + 1 + kn]);
+                (tmp[j] - older) - col[1] * newest
+            };
+            let tj = s * rdiag[j];
+            newest = tj;
+            tmp[j] = tj;
+            let km = bm.min(n - 1 - j);
+            let mcol = &md[j * wm..j * wm + km + 1];
+            let acc = axpy_dot(
+                &mut out[j + 1..j + 1 + km],
+                tj,
+                &mcol[1..],
+                &tmp[j + 1..j + 1 + km],
+            );
+            out[j] += mcol[0] * tj + acc;
+        }
         self.chol.solve_lower_in_place(out);
     }
 }
@@ -270,6 +318,7 @@ fn lanczos(op: &Operator<'_>, n: usize, prm: &LanczosParams) -> Result<Krylov, C
     let mut coef = vec![0.0; mmax];
     let mut h = Mat::<f64>::zeros(mmax, mmax);
     let mut theta = vec![0.0; mmax];
+    let mut hwork = vec![0.0; mmax * mmax];
     let mut resid = vec![0.0; mmax];
     let mut applications = 0usize;
     let mut restarts = 0usize;
@@ -344,22 +393,18 @@ fn lanczos(op: &Operator<'_>, n: usize, prm: &LanczosParams) -> Result<Krylov, C
         // but paid an O(j^3) decomposition per block, which dominated small pencils (58 dof:
         // 0.8 ms against 0.26 ms for the dense solver).
         if j >= mmax.min(n) {
-            // Rayleigh-Ritz on the basis.
-            let hs = Mat::from_fn(j, j, |a, b| 0.5 * (h[(a, b)] + h[(b, a)]));
-            let (evd_s, evd_u) =
-                super::dense::sym_evd_seq(hs.as_ref()).map_err(|_| CoreError::NoConvergence {
+            let full = j >= n;
+            let at_restart = j >= mmax && !full;
+            // Rayleigh-Ritz on the basis: all Ritz values, descending, and the vectors of the
+            // pairs kept (at a restart) or wanted.
+            let nr = if at_restart { keep } else { count.min(j) };
+            let s =
+                ritz_pairs(&h, j, nr, &mut theta, &mut hwork).ok_or(CoreError::NoConvergence {
                     what: "Rayleigh-Ritz eigen-decomposition in shift-invert Lanczos",
                     converged: 0,
                     requested: count,
                     iterations: restarts,
                 })?;
-            // Descending order: Ritz pair a is eigenpair j - 1 - a of H.
-            let s = Mat::from_fn(j, j, |r, c| evd_u[(r, j - 1 - c)]);
-            for (a, t) in theta[..j].iter_mut().enumerate() {
-                *t = evd_s[j - 1 - a];
-            }
-            let full = j >= n;
-            let at_restart = j >= mmax && !full;
             let floor = RESIDUAL_FLOOR * theta[0].abs();
             let tol = prm.tolerance;
             let conv = |r: f64, t: f64| r <= (tol * t.abs()).max(floor);
@@ -396,7 +441,6 @@ fn lanczos(op: &Operator<'_>, n: usize, prm: &LanczosParams) -> Result<Krylov, C
                 .take_while(|&a| conv(estimate(a), theta[a]))
                 .count();
             if estimated >= count || full || at_restart {
-                let nr = if at_restart { keep } else { count.min(j) };
                 {
                     let vr = MatRef::from_column_major_slice(&v[..n * j], n, j);
                     let avr = MatRef::from_column_major_slice(&av[..n * j], n, j);
@@ -541,6 +585,38 @@ fn lanczos(op: &Operator<'_>, n: usize, prm: &LanczosParams) -> Result<Krylov, C
     }
 }
 
+/// Eigen-decomposition of the projected matrix H (its leading j x j block, symmetrised):
+/// every eigenvalue into `theta[..j]`, descending, and the eigenvectors of the `nvec` largest
+/// (j x nvec, column a for theta[a]). By [`super::subset::symmetric_eigen_largest`]
+/// (tridiagonalisation, QL values, inverse iteration for the few vectors wanted), several times
+/// faster than a full decomposition at these sizes; faer's full decomposition if that fails.
+/// `None` if both fail.
+fn ritz_pairs(
+    h: &Mat<f64>,
+    j: usize,
+    nvec: usize,
+    theta: &mut [f64],
+    work: &mut [f64],
+) -> Option<Mat<f64>> {
+    let a = &mut work[..j * j];
+    for c in 0..j {
+        for r in c..j {
+            a[c * j + r] = 0.5 * (h[(r, c)] + h[(c, r)]);
+        }
+    }
+    if let Some((values, vectors)) = super::subset::symmetric_eigen_largest(a, j, nvec) {
+        theta[..j].copy_from_slice(&values);
+        return Some(MatRef::from_column_major_slice(&vectors, j, nvec).to_owned());
+    }
+    let hs = Mat::from_fn(j, j, |a, b| 0.5 * (h[(a, b)] + h[(b, a)]));
+    let (evd_s, evd_u) = super::dense::sym_evd_seq(hs.as_ref()).ok()?;
+    // faer's order is ascending: Ritz pair a is eigenpair j - 1 - a.
+    for (a, t) in theta[..j].iter_mut().enumerate() {
+        *t = evd_s[j - 1 - a];
+    }
+    Some(Mat::from_fn(j, nvec, |r, c| evd_u[(r, j - 1 - c)]))
+}
+
 fn check_pencil(k: &SymBand, m: &SymBand, count: usize) -> Result<(), CoreError> {
     let n = k.n();
     if m.n() != n {
@@ -679,7 +755,7 @@ pub fn shift_invert_lowest(
 
     let op = Operator { chol: &chol, m };
     let (nk, nm) = (k.norm_inf(), m.norm_inf());
-    let mut p = options.block_size.unwrap_or(count.min(2)).min(n).max(1);
+    let mut p = options.block_size.unwrap_or(1).min(n).max(1);
     let mut restarts = 0;
     let mut applications = 0;
     let mut seed = options.seed;
@@ -1261,18 +1337,22 @@ mod tests {
     /// Prints dense vs shift-invert wall time; run with
     /// `cargo test --release -- --ignored --nocapture timing`.
     ///
-    /// Measured (release, 2 cores, best of 5 below 400 elements, single runs above):
+    /// Measured (release, 2 cores, best of 5 below 400 elements, single runs above;
+    /// 2026-12-15, shift-invert with block size 1 and its own Rayleigh-Ritz decomposition):
     ///
     /// | n_dof | dense (all pairs) | shift-invert (10) | restarts |
     /// |------:|------------------:|------------------:|---------:|
-    /// |    60 |            0.6 ms |            6.0 ms |        8 |
-    /// |   120 |            3.5 ms |            6.8 ms |       13 |
-    /// |   180 |            6.4 ms |            8.6 ms |       16 |
-    /// |   240 |           12.6 ms |           16.9 ms |       22 |
-    /// |   300 |           21.6 ms |           15.2 ms |       20 |
-    /// |  1002 |            543 ms |             86 ms |       38 |
-    /// |  3000 |          20832 ms |            144 ms |       28 |
-    /// |  6000 |         155030 ms |            455 ms |       55 |
+    /// |    60 |            0.3 ms |           0.59 ms |        8 |
+    /// |   120 |            1.4 ms |           1.23 ms |       13 |
+    /// |   180 |            3.5 ms |           1.80 ms |       15 |
+    /// |   240 |            6.1 ms |           2.70 ms |       19 |
+    /// |   300 |            9.9 ms |           3.40 ms |       19 |
+    /// |  1002 |            200 ms |             13 ms |       30 |
+    /// |  3000 |           6700 ms |             31 ms |       23 |
+    /// |  6000 |          75181 ms |            156 ms |       48 |
+    ///
+    /// (Before, with block size 2 and faer's decomposition of the projected matrix: 6.0, 6.8,
+    /// 8.6, 16.9, 15.2, 86, 144, 455 ms.)
     #[test]
     #[ignore]
     fn timing_dense_vs_shift_invert() {

@@ -35,6 +35,8 @@ mod nonlinear_validation;
 #[cfg(test)]
 mod prestress_validation;
 #[cfg(test)]
+pub(crate) mod test_models;
+#[cfg(test)]
 mod validation;
 
 pub use constraints::{BoundaryCondition, Dof, DofRef, LinearConstraint, Reduction};
