@@ -1062,6 +1062,7 @@ pub fn element_deformed_stiffness(
     quad: &GaussLegendre,
     q0: &[f64; ELEMENT_DOF],
     pressure: f64,
+    initial_stress: Option<&[StressResultants]>,
 ) -> Matrix12 {
     let (len, k1) = element_frame(meridian, el);
     let mask = element_mask(h);
@@ -1071,7 +1072,7 @@ pub fn element_deformed_stiffness(
     let c = wall.abd();
     let mut km = [[0.0; ELEMENT_DOF]; ELEMENT_DOF];
     let mut kp = [[0.0; ELEMENT_DOF]; ELEMENT_DOF];
-    for (&xi, &wq) in quad.points().iter().zip(quad.weights()) {
+    for (g, (&xi, &wq)) in quad.points().iter().zip(quad.weights()).enumerate() {
         let p = meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
         let f = field_rows(xi, len, k1, &mask);
         let st = strains(&p, n, &f);
@@ -1092,6 +1093,19 @@ pub fn element_deformed_stiffness(
         let dv = wq * len * p.r * fac;
         // The kernel of `element_matrices` (so at q0 = 0 the two agree bit for bit).
         super::element::add_strain_stiffness(&mut km, &c, &bt, dv);
+        if let Some(res) = initial_stress {
+            // K_sigma of [`super::prestress::element_initial_stress`] at the same point (one
+            // pass over the Gauss points instead of two): N_s0 phi_s^2 + N_th0 phi_th^2 +
+            // (N_s0 + N_th0) phi^2.
+            let r = &res[g];
+            let rows = [st.phi_s, st.phi_th, st.phi];
+            let scaled = [
+                st.phi_s * (dv * r.n_s),
+                st.phi_th * (dv * r.n_th),
+                st.phi * (dv * (r.n_s + r.n_th)),
+            ];
+            super::element::add_rank(&mut km, &rows, &scaled);
+        }
         if pressure != 0.0 {
             let cp = -pressure * dv;
             let (a, b) = (1.0 + e_s0, phi0);
@@ -1167,11 +1181,9 @@ impl ShellModel {
                 } else {
                     0.0
                 },
+                terms.initial_stress.then_some(res),
             );
             let extra = [
-                terms.initial_stress.then(|| {
-                    super::prestress::element_initial_stress(&self.meridian, el, h, &quad, res)
-                }),
                 terms.centrifugal.then(|| {
                     super::prestress::element_centrifugal_softening(
                         &self.meridian,
@@ -1238,6 +1250,8 @@ impl ShellModel {
                 } else {
                     0.0
                 },
+                // K_sigma comes from `prestress_matrices` here (an independent reference).
+                None,
             );
             for (a, &ga) in dofs.iter().enumerate() {
                 for (b, &gb) in dofs.iter().enumerate() {

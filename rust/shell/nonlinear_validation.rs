@@ -519,7 +519,7 @@ fn vibration_about_deformed_geometry() {
         n: 0,
         family: Family::Cosine,
     };
-    let kd = super::nonlinear::element_deformed_stiffness(m, &el, wall, h0, &quad, &q, pr);
+    let kd = super::nonlinear::element_deformed_stiffness(m, &el, wall, h0, &quad, &q, pr, None);
     let e = element_nonlinear(m, &el, wall, &quad, &q, pr, 0.0);
     let mut res = [super::prestress::StressResultants::default(); 16];
     super::nonlinear::element_nonlinear_resultants(m, &el, wall, &quad, &q, &mut res);
