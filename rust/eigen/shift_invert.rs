@@ -101,7 +101,10 @@ pub struct ShiftInvertOptions {
     pub krylov_dim: Option<usize>,
     /// Block size p. `None`: 1 (module docs, step 4).
     pub block_size: Option<usize>,
-    /// Relative Ritz residual ||A y - mu y|| / mu at which a pair counts as converged.
+    /// Relative Ritz residual ||A y - mu y|| / mu at which a pair counts as converged (default
+    /// 1e-10: the Ritz value, a Rayleigh quotient, is then exact to the square of it, i.e. to
+    /// round-off, and the vector to 1e-10; 1e-12 cost 10-15 % more operator applications on
+    /// the tire sweeps for no change in the eigenvalues).
     pub tolerance: f64,
     /// Largest accepted normwise backward error of a returned pair.
     pub residual_tolerance: f64,
@@ -117,7 +120,7 @@ impl Default for ShiftInvertOptions {
             sigma: None,
             krylov_dim: None,
             block_size: None,
-            tolerance: 1e-12,
+            tolerance: 1e-10,
             residual_tolerance: 1e-9,
             max_restarts: 500,
             seed: 0x5eed_1a2c_0ffe_e123,
