@@ -43,50 +43,49 @@ def shell_mesh(
     ("line", [r0, z0, r1, z1]), ("arc", [r0, z0, r1, z1, rc, zc, ccw]) or
     ("spline", [psi_start, psi_end, r0, z0, r1, z1, ...]) (NaN angle: a free end)."""
 
-def shell_modes(
-    segments: list[tuple[str, list[float]]],
-    walls: list[WallParts],
-    mesh: list[tuple[int, float]],
-    bcs: list[tuple[int, list[str]]],
-    constraints: list[tuple[int, str, list[tuple[int, str, float]]]],
-    harmonics: list[int],
-    families: list[str],
-    k: int,
-    gauss_points: int = 8,
-    rotary_inertia: bool = False,
-    keep_shapes: bool = True,
-    solver: str = "auto",
-    pressure: float = 0.0,
-    omega: float = 0.0,
-    equilibrium: str = "linear",
-    increments: int = 10,
-    loaded_zones: list[bool] | None = None,
-    harmonic_overrides: list[tuple[int, list[tuple[int, list[str]]], list[object]]] = ...,
-    equilibrium_conditions: tuple[int, list[tuple[int, list[str]]], list[object]] | None = None,
-    cutbacks: int = 8,
-) -> tuple[Nodes, list[dict[str, object]]]:
-    """The lowest k modes of each (harmonic, family) of a linear shell-of-revolution model."""
+class CompiledShell:
+    """A built shell-of-revolution model, kept between solves (immutable, thread-safe)."""
 
-def shell_matrices(
-    segments: list[tuple[str, list[float]]],
-    walls: list[WallParts],
-    mesh: list[tuple[int, float]],
-    bcs: list[tuple[int, list[str]]],
-    constraints: list[tuple[int, str, list[tuple[int, str, float]]]],
-    n: int,
-    family: str,
-    gauss_points: int = 8,
-    rotary_inertia: bool = False,
-    harmonic_overrides: list[tuple[int, list[tuple[int, list[str]]], list[object]]] = ...,
-    pressure: float = 0.0,
-    omega: float = 0.0,
-    equilibrium: str = "linear",
-    increments: int = 10,
-    cutbacks: int = 8,
-    loaded_zones: list[bool] | None = None,
-    equilibrium_conditions: tuple[int, list[tuple[int, list[str]]], list[object]] | None = None,
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[int]]:
-    """Reduced stiffness and mass matrices of one harmonic, and the full dof of each row."""
+    def __init__(
+        self,
+        segments: list[tuple[str, list[float]]],
+        walls: list[WallParts],
+        mesh: list[tuple[int, float]],
+        bcs: list[tuple[int, list[str]]],
+        constraints: list[tuple[int, str, list[tuple[int, str, float]]]],
+        gauss_points: int = 8,
+        rotary_inertia: bool = False,
+        loaded_zones: list[bool] | None = None,
+        harmonic_overrides: list[tuple[int, list[tuple[int, list[str]]], list[object]]] = ...,
+        equilibrium_conditions: tuple[int, list[tuple[int, list[str]]], list[object]] | None = None,
+    ) -> None: ...
+    def nodes(self) -> Nodes:
+        """Node s, r, z, psi, element_zone, element_nodes and kinks."""
+    def modes(
+        self,
+        harmonics: list[int],
+        families: list[str],
+        k: int,
+        keep_shapes: bool = True,
+        solver: str = "auto",
+        pressure: float = 0.0,
+        omega: float = 0.0,
+        equilibrium: str = "linear",
+        increments: int = 10,
+        cutbacks: int = 8,
+    ) -> tuple[dict[str, object] | None, list[dict[str, object]]]:
+        """The prestressed state (None unloaded) and the lowest k modes of each row."""
+    def matrices(
+        self,
+        n: int,
+        family: str,
+        pressure: float = 0.0,
+        omega: float = 0.0,
+        equilibrium: str = "linear",
+        increments: int = 10,
+        cutbacks: int = 8,
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[int]]:
+        """Reduced stiffness and mass matrices of one harmonic, and the full dof of each row."""
 
 SweepModelSpec = tuple[
     list[tuple[str, list[float]]],  # segments
@@ -98,6 +97,7 @@ SweepModelSpec = tuple[
     bool,  # rotary_inertia
     list[bool] | None,  # loaded_zones
     list[tuple[int, list[tuple[int, list[str]]], list[object]]],  # harmonic_overrides
+    tuple[int, list[tuple[int, list[str]]], list[object]] | None,  # equilibrium_conditions
 ]
 
 def shell_sweep(

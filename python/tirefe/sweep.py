@@ -149,7 +149,7 @@ def _rows(ns: Sequence[int], families: str) -> list[tuple[int, str]]:
 
 
 def _model_spec(model: ShellModel) -> tuple[Any, ...]:
-    # The spec ShellModel.modes hands to _core.shell_modes, in shell_sweep's tuple order.
+    # The spec ShellModel hands to _core.CompiledShell, in shell_sweep's tuple order.
     loaded = None if model.loaded_zones is None else [bool(f) for f in model.loaded_zones]
     return (
         *model._core_spec(),
