@@ -713,17 +713,7 @@ fn largest_tridiagonal_eigenvalues(d: &[f64], e: &[f64], count: usize) -> Vec<f6
 fn largest_tridiagonal_eigenvalues_bisection(d: &[f64], e: &[f64], count: usize) -> Vec<f64> {
     let n = d.len();
     let e2: Vec<f64> = e.iter().map(|v| v * v).collect();
-    let pivmin = f64::MIN_POSITIVE * e2.iter().copied().fold(1.0, f64::max);
-    let (mut glo, mut ghi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for i in 0..n {
-        let r = if i > 0 { e[i - 1].abs() } else { 0.0 } + if i + 1 < n { e[i].abs() } else { 0.0 };
-        glo = glo.min(d[i] - r);
-        ghi = ghi.max(d[i] + r);
-    }
-    let bnorm = glo.abs().max(ghi.abs());
-    let widen = 2.0 * f64::EPSILON * bnorm * n as f64 + 2.0 * pivmin;
-    glo -= widen;
-    ghi += widen;
+    let (glo, ghi, pivmin) = gershgorin(d, e, &e2);
     // Bracket t holds ascending index n - 1 - t: count(lo) <= idx < count(hi), where
     // count(x) = number of eigenvalues below x.
     let mut lo = vec![glo; count];

@@ -158,6 +158,14 @@ pub struct Strains<T> {
     pub phi: T,
 }
 
+impl<T: Copy> Strains<T> {
+    /// (e_s, e_th, g_sth, k_s, k_th, k_sth): the generalized strains that [A B; B D] multiplies.
+    pub fn generalized(&self) -> [T; 6] {
+        let (m, b) = (self.membrane, self.bending);
+        [m[0], m[1], m[2], b[0], b[1], b[2]]
+    }
+}
+
 /// Sanders' relations (`docs/shell-theory.md`) at a station off the axis (r > 0); `n` is the
 /// signed wave number of the family ([`Family::signed_n`]).
 pub fn strains<T: Linear>(p: &MeridianPoint, n: f64, f: &Fields<T>) -> Strains<T> {
@@ -346,15 +354,7 @@ pub(super) fn element_matrices_with(
         let st = strains(&p, n, &f);
         let dv = wq * len * p.r * fac;
         if stiffness {
-            let b = [
-                st.membrane[0],
-                st.membrane[1],
-                st.membrane[2],
-                st.bending[0],
-                st.bending[1],
-                st.bending[2],
-            ];
-            add_strain_stiffness(&mut k, &c, &b, dv);
+            add_strain_stiffness(&mut k, &c, &st.generalized(), dv);
         }
         let rows = [f.w[0], f.u[0], f.v[0], st.phi_s, st.phi_th];
         let mut dm = [Row::ZERO; 5];

@@ -117,14 +117,7 @@ fn element_points<'a>(
             let f = field_rows(xi, len, k1, &mask);
             let st = strains(&p, 0.0, &f);
             PointRows {
-                lin: [
-                    st.membrane[0],
-                    st.membrane[1],
-                    st.membrane[2],
-                    st.bending[0],
-                    st.bending[1],
-                    st.bending[2],
-                ],
+                lin: st.generalized(),
                 phi: st.phi_s,
                 w: f.w[0],
                 u: f.u[0],
@@ -1183,18 +1176,16 @@ impl ShellModel {
                 },
                 terms.initial_stress.then_some(res),
             );
-            let extra = [
-                terms.centrifugal.then(|| {
-                    super::prestress::element_centrifugal_softening(
-                        &self.meridian,
-                        el,
-                        &self.zones[el.zone],
-                        h,
-                        prestress.omega,
-                        &quad,
-                    )
-                }),
-            ];
+            let extra = [terms.centrifugal.then(|| {
+                super::prestress::element_centrifugal_softening(
+                    &self.meridian,
+                    el,
+                    &self.zones[el.zone],
+                    h,
+                    prestress.omega,
+                    &quad,
+                )
+            })];
             for ke in extra.iter().flatten() {
                 for (a, b) in em.k.iter_mut().zip(ke) {
                     for (x, y) in a.iter_mut().zip(b) {
