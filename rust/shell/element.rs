@@ -351,12 +351,18 @@ pub(super) fn element_matrices_with(
     for (&xi, &wq) in quad.points().iter().zip(quad.weights()) {
         let p = meridian.eval_in_segment(el.zone, el.s[0] + xi * len);
         let f = field_rows(xi, len, k1, &mask);
-        let st = strains(&p, n, &f);
         let dv = wq * len * p.r * fac;
-        if stiffness {
-            add_strain_stiffness(&mut k, &c, &st.generalized(), dv);
-        }
-        let rows = [f.w[0], f.u[0], f.v[0], st.phi_s, st.phi_th];
+        // The strains are needed by the stiffness and by the rotary inertia only.
+        let (phi_s, phi_th) = if stiffness || rotary_inertia {
+            let st = strains(&p, n, &f);
+            if stiffness {
+                add_strain_stiffness(&mut k, &c, &st.generalized(), dv);
+            }
+            (st.phi_s, st.phi_th)
+        } else {
+            (Row::ZERO, Row::ZERO)
+        };
+        let rows = [f.w[0], f.u[0], f.v[0], phi_s, phi_th];
         let mut dm = [Row::ZERO; 5];
         for (cmi, dmi) in cm.iter().zip(dm.iter_mut()).take(nm) {
             for (&cij, rj) in cmi.iter().zip(&rows).take(nm) {
