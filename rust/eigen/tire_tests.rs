@@ -53,20 +53,25 @@ fn pencil(
     }
 }
 
+/// The inflated equilibrium (2 bar, two load increments) the inflated pencils vibrate about.
+fn inflated(model: &ShellModel) -> crate::shell::Equilibrium {
+    model
+        .nonlinear_static(
+            2e5,
+            0.0,
+            &NewtonOptions {
+                increments: 2,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+}
+
 /// All tire pencils: {half, full} x {unloaded, inflated} x `harmonics`.
 pub(crate) fn tire_pencils(harmonics: &[u32]) -> Vec<TirePencil> {
     let mut out = Vec::new();
     for (section, model) in [("half", reference_tire_half()), ("full", reference_tire())] {
-        let eq = model
-            .nonlinear_static(
-                2e5,
-                0.0,
-                &NewtonOptions {
-                    increments: 2,
-                    ..Default::default()
-                },
-            )
-            .unwrap();
+        let eq = inflated(&model);
         for (state, ps) in [("unloaded", None), ("inflated", Some(&eq.prestress))] {
             for &n in harmonics {
                 let (k, m) = pencil(&model, n, ps);
@@ -103,16 +108,7 @@ fn tire_pencils_have_the_expected_orders() {
     // assembles into band storage: the same lowest eigenvalues (1e-10 relative) and the same
     // half-bandwidth.
     let model = reference_tire();
-    let eq = model
-        .nonlinear_static(
-            2e5,
-            0.0,
-            &NewtonOptions {
-                increments: 2,
-                ..Default::default()
-            },
-        )
-        .unwrap();
+    let eq = inflated(&model);
     let (k, m) = pencil(&model, 4, Some(&eq.prestress));
     let ours = lowest_dense_subset(&k, &m, 10, None).unwrap().values;
     let modes = model
@@ -406,16 +402,7 @@ fn tire_crossover() {
     eprintln!("|---|---|---|---|---|");
     for extra in [0usize, 1, 2, 3, 4, 6, 10] {
         let model = reference_tire_half_refined(extra);
-        let eq = model
-            .nonlinear_static(
-                2e5,
-                0.0,
-                &NewtonOptions {
-                    increments: 2,
-                    ..Default::default()
-                },
-            )
-            .unwrap();
+        let eq = inflated(&model);
         let (mut ts, mut tl, mut lo, mut hi, mut restarts, mut cases) =
             (0.0, 0.0, f64::INFINITY, 0.0_f64, Vec::new(), 0);
         let mut dof = 0;

@@ -1121,6 +1121,34 @@ pub fn element_deformed_stiffness(
 }
 
 impl ShellModel {
+    /// [`element_deformed_stiffness`] of element `el` about the state of `prestress` (its
+    /// displacement, and its pressure where the element's zone is loaded).
+    fn element_deformed(
+        &self,
+        el: &MeshElement,
+        h: Harmonic,
+        quad: &GaussLegendre,
+        prestress: &Prestress,
+        initial_stress: Option<&[StressResultants]>,
+    ) -> Matrix12 {
+        let q0: [f64; ELEMENT_DOF] = element_dofs(el.nodes).map(|i| prestress.displacement[i]);
+        let pressure = if self.loaded_zones[el.zone] {
+            prestress.pressure
+        } else {
+            0.0
+        };
+        element_deformed_stiffness(
+            &self.meridian,
+            el,
+            &self.zones[el.zone],
+            h,
+            quad,
+            &q0,
+            pressure,
+            initial_stress,
+        )
+    }
+
     /// The lowest `k` modes of harmonic `n` in `family` about the DEFORMED axisymmetric state of
     /// `prestress` (its `displacement`, e.g. [`Equilibrium::prestress`] of
     /// [`ShellModel::nonlinear_static`]): stiffness [`element_deformed_stiffness`] (strain part
@@ -1148,49 +1176,25 @@ impl ShellModel {
             });
         }
         let red = self.reduction_for_modes(h, k)?;
-        let terms = super::prestress::PrestressTerms {
-            initial_stress: true,
-            load_stiffness: false,
-            centrifugal: true,
-        };
         let gp = self.options.gauss_points;
         prestress.check(&self.mesh, gp)?;
         let quad = GaussLegendre::new(gp)?;
-        // K_sigma + K_Omega per element, then the deformed stiffness in place of the linear K.
-        // The linear K is not computed: the deformed stiffness replaces it.
+        // Per element: the deformed stiffness with K_sigma in the same pass (the linear K is not
+        // computed: this replaces it), plus K_Omega.
         let (kb, mb) = self.assemble_reduced_band(h, &red, false, |ie, el, em| {
             let res = &prestress.resultants[ie * gp..(ie + 1) * gp];
-            let dofs = element_dofs(el.nodes);
-            let q0: [f64; ELEMENT_DOF] = dofs.map(|i| prestress.displacement[i]);
-            em.k = element_deformed_stiffness(
+            em.k = self.element_deformed(el, h, &quad, prestress, Some(res));
+            let ko = super::prestress::element_centrifugal_softening(
                 &self.meridian,
                 el,
                 &self.zones[el.zone],
                 h,
+                prestress.omega,
                 &quad,
-                &q0,
-                if self.loaded_zones[el.zone] {
-                    prestress.pressure
-                } else {
-                    0.0
-                },
-                terms.initial_stress.then_some(res),
             );
-            let extra = [terms.centrifugal.then(|| {
-                super::prestress::element_centrifugal_softening(
-                    &self.meridian,
-                    el,
-                    &self.zones[el.zone],
-                    h,
-                    prestress.omega,
-                    &quad,
-                )
-            })];
-            for ke in extra.iter().flatten() {
-                for (a, b) in em.k.iter_mut().zip(ke) {
-                    for (x, y) in a.iter_mut().zip(b) {
-                        *x += y;
-                    }
+            for (a, b) in em.k.iter_mut().zip(&ko) {
+                for (x, y) in a.iter_mut().zip(b) {
+                    *x += y;
                 }
             }
             Ok(())
@@ -1228,22 +1232,8 @@ impl ShellModel {
         let mut kt = &ps.k_sigma + &ps.k_omega;
         for el in &self.mesh.elements {
             let dofs = element_dofs(el.nodes);
-            let q0: [f64; ELEMENT_DOF] = dofs.map(|i| prestress.displacement[i]);
-            let ke = element_deformed_stiffness(
-                &self.meridian,
-                el,
-                &self.zones[el.zone],
-                h,
-                &quad,
-                &q0,
-                if self.loaded_zones[el.zone] {
-                    prestress.pressure
-                } else {
-                    0.0
-                },
-                // K_sigma comes from `prestress_matrices` here (an independent reference).
-                None,
-            );
+            // K_sigma comes from `prestress_matrices` here (an independent reference).
+            let ke = self.element_deformed(el, h, &quad, prestress, None);
             for (a, &ga) in dofs.iter().enumerate() {
                 for (b, &gb) in dofs.iter().enumerate() {
                     kt[(ga, gb)] += ke[a][b];
